@@ -49,14 +49,30 @@ TEST(FrontendParser, SeveralDeclaratorsAndArrays) {
   auto p = parse_only("float a = 1, b[3], c[2][2];\nstatic const int N = 2 * 3;\nfloat d[N + 1];\nfloat e[] = {1, 2};\n");
   ASSERT_EQ(p->codes(), "");
   EXPECT_EQ(global(p->ast, "b")->type.array_size, 3);
-  EXPECT_EQ(global(p->ast, "c")->type.array_size, 4);  // flattened
+  EXPECT_EQ(global(p->ast, "c")->type.array_size, 2);  // an array of float[2]
+  EXPECT_EQ(global(p->ast, "c")->type.inner_dims, std::vector<int>{2});
+  EXPECT_EQ(global(p->ast, "c")->type.element().array_size, 2);
+  EXPECT_EQ(global(p->ast, "c")->type.total_components(), 4);
   EXPECT_EQ(global(p->ast, "d")->type.array_size, 7);  // a folded static const
   EXPECT_TRUE(global(p->ast, "e")->implicit_size);
 }
 
 TEST(FrontendParser, BadArraySizes) {
-  auto p = parse_only("float a[0];\nfloat b[x];\nfloat c[1.5];\n");
-  EXPECT_EQ(p->codes(), "E2006@1:8 E2006@2:8 E2006@3:8");
+  // A literal size is checked by the parser; an expression it cannot fold waits for the
+  // checker, which folds in scope and truncates a float (fxc at shader model 2-5).
+  auto p = parse_only(
+      "float a[0];\nfloat b[x];\nfloat c[1.5];\nstatic const float k = 2.5;\nfloat d[k * 2];\n");
+  EXPECT_EQ(p->codes(), "E2006@1:8");
+  EXPECT_EQ(global(p->ast, "b")->pending_sizes.size(), 1u);
+  auto checked = parse_only(
+      "float b[x];\nfloat c[1.5];\nstatic const float k = 2.5;\nfloat d[k * 2];\nfloat e[k - 3];\n",
+      true);
+  const std::string codes = " " + checked->codes() + " ";
+  EXPECT_EQ(codes.find("E2006@1:8"), std::string::npos) << codes;  // the unknown name is the error
+  EXPECT_EQ(codes.find("E2006@2:8"), std::string::npos) << codes;
+  EXPECT_NE(codes.find(" E2006@5:8 "), std::string::npos) << codes;  // -0.5 truncates to 0
+  EXPECT_EQ(global(checked->ast, "c")->type.array_size, 1);
+  EXPECT_EQ(global(checked->ast, "d")->type.array_size, 5);
 }
 
 TEST(FrontendParser, AnnotationsOfEveryType) {

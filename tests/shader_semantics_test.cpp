@@ -366,3 +366,59 @@ float4 main() : sv_target
 )",
                   3);
 }
+
+TEST(ShaderSemantics, LocalStructsHoldTexturesWhereTheirTypeHasThem) {
+  // fxc: a local struct with a texture member takes the texture in its brace list; it
+  // converts to another struct whose scalars and objects line up (the scalars' kinds
+  // matching for an implicit conversion); an object where the type has a scalar is an error.
+  expect_all_pass("struct-objects", R"(
+[pixel shader]
+Texture2D tex;
+
+struct apple
+{
+    int2 aa;
+    Texture2D bb;
+    float cc;
+};
+
+struct banana
+{
+    int aa[2];
+    Texture2D bb;
+    float cc;
+};
+
+float4 fun(struct banana b)
+{
+    return b.cc + b.aa[1];
+}
+
+float4 main() : sv_target
+{
+    struct apple a = {1, 2, tex, 5};
+    return fun(a);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (7, 7, 7, 7)
+
+[pixel shader fail]
+Texture2D tex;
+
+struct apple
+{
+    int2 aa;
+    Texture2D bb;
+    float cc;
+};
+
+float4 main() : sv_target
+{
+    struct apple a = {1, tex, 2, 5};
+    return a.cc;
+}
+)",
+                  3);
+}

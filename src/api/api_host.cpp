@@ -247,7 +247,7 @@ Status set_parameter_text(Effect& effect, const std::string& name, const std::st
     p->string_value = text;
     return {};
   }
-  if (!t.is_numeric() && !(t.array_size && t.element().is_numeric()))
+  if (!t.is_numeric() && !(t.array_size && t.leaf().is_numeric()))
     return error_status("E6013", "parameter '" + name + "' of type " + type + " cannot be set from text");
   const size_t need = size_t(t.total_components());
   std::vector<float> v;

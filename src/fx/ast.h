@@ -28,7 +28,8 @@ enum class ObjectKind : uint8_t {
 };
 
 // A value type: scalar, vector (1 x cols), matrix (rows x cols), struct, object; optionally
-// an array of `array_size` of those.
+// an array of `array_size` of those, or an array of arrays: `T a[3][4]` has array_size 3 and
+// inner_dims {4} (its element is a T[4]).
 struct Type {
   enum class Kind : uint8_t { Void, Scalar, Vector, Matrix, Struct, Object, Error };
   Kind kind = Kind::Void;
@@ -37,6 +38,7 @@ struct Type {
   ObjectKind object = ObjectKind::None;
   const StructDecl* strct = nullptr;
   int array_size = 0;  // 0: not an array
+  std::vector<int> inner_dims;  // the sizes of the element's dimensions (empty unless nested)
   bool row_major = false;  // matrix packing (affects only register allocation, not math)
   // Object types as spelled (Texture2DArray, SamplerComparisonState); empty when the
   // kind says it all. For `fxr info` and diagnostics only.
@@ -60,11 +62,30 @@ struct Type {
   }
   bool is_error() const { return kind == Kind::Error; }
   bool is_void() const { return kind == Kind::Void; }
-  // Number of scalar components of one element (struct: sum of members).
+  // Number of scalar components of one element (struct: sum of members; an element that is
+  // itself an array: all of its scalars).
   int components() const;
   // Total scalars including array elements.
   int total_components() const { return components() * (array_size ? array_size : 1); }
-  Type element() const { Type t = *this; t.array_size = 0; return t; }
+  // The type of one element: T[3][4] -> T[4] -> T.
+  Type element() const {
+    Type t = *this;
+    t.array_size = inner_dims.empty() ? 0 : inner_dims.front();
+    if (!t.inner_dims.empty()) t.inner_dims.erase(t.inner_dims.begin());
+    return t;
+  }
+  // The type without any array dimension, and how many of it the array holds (1: no array).
+  Type leaf() const {
+    Type t = *this;
+    t.array_size = 0;
+    t.inner_dims.clear();
+    return t;
+  }
+  int leaf_count() const {
+    int n = array_size ? array_size : 1;
+    for (int d : inner_dims) n *= d;
+    return n;
+  }
   bool same_as(const Type& o) const;
   std::string str() const;
 };
@@ -217,6 +238,15 @@ struct VarDecl {
   Expr* default_arg = nullptr;  // function parameter default
   // ---- additions ----
   bool implicit_size = false;  // `float a[] = {...}`: the checker sizes the array
+  // Array dimensions the parser cannot fold (`float b[4.1]`, `float c[arr[2]]`, a member of a
+  // static const struct): the checker folds them in scope, truncating toward zero as fxc
+  // does at shader model 2-5. `dim` 0 is the outermost dimension.
+  struct PendingSize {
+    int dim;
+    Expr* expr;
+    SourceLoc loc;
+  };
+  std::vector<PendingSize> pending_sizes;
   bool has_state_block = false;  // `sampler s { ... }` / `= sampler_state { ... }` written
   // `static const` (and `const` locals) whose initializer folds: its scalars, row by row.
   bool has_const_value = false;

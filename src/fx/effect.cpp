@@ -98,7 +98,8 @@ std::vector<AnnotationValue> Effect::annotations(const std::vector<Annotation>& 
     if (a.value && a.value->kind == ExprKind::Literal &&
         static_cast<const LiteralExpr*>(a.value)->lit_type.kind == Type::Kind::Object) {
       v.text = static_cast<const LiteralExpr*>(a.value)->text;
-    } else if (a.value && (a.type.is_numeric() || (a.type.array_size && a.type.element().is_numeric()))) {
+    } else if (a.value &&
+               (a.type.is_numeric() || (a.type.array_size && a.type.leaf().is_numeric()))) {
       Diagnostics quiet;
       if (!eval_constant(*ast_, a.value, a.type, &v.numbers, nullptr, quiet))
         diags.warning("W4001", a.loc, "annotation '" + a.name + "' is not a constant; ignored");
@@ -147,7 +148,7 @@ bool Effect::build(Diagnostics& diags) {
           static_cast<const LiteralExpr*>(g->init)->lit_type.kind == Type::Kind::Object) {
         p.string_value = static_cast<const LiteralExpr*>(g->init)->text;
         p.has_default = true;
-      } else if (g->type.is_numeric() || (g->type.array_size && g->type.element().is_numeric()) ||
+      } else if (g->type.is_numeric() || (g->type.array_size && g->type.leaf().is_numeric()) ||
                  g->type.kind == Type::Kind::Struct) {
         Diagnostics quiet;
         auto lookup = [this](const VarDecl* v, std::vector<float>* out) {

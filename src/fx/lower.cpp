@@ -75,8 +75,7 @@ class Lowerer {
 
   // The scalar kind of each of a type's scalars (structs and arrays flattened in order).
   static void scalar_kinds(const Type& t, std::vector<ScalarKind>* out) {
-    int count = t.array_size ? t.array_size : 1;
-    for (int a = 0; a < count; ++a) {
+    for (int a = 0; a < t.leaf_count(); ++a) {
       if (t.kind == Type::Kind::Struct && t.strct) {
         for (const FieldDecl& f : t.strct->fields) scalar_kinds(f.type, out);
       } else if (t.kind == Type::Kind::Scalar || t.kind == Type::Kind::Vector || t.kind == Type::Kind::Matrix) {
@@ -137,7 +136,7 @@ class Lowerer {
   std::vector<const VarDecl*> samplers_;
 
   // The global sampler an expression denotes, or null; `*element` gets the array element
-  // (sampler arrays are indexed with constants).
+  // (sampler arrays are indexed with constants; s[i][j] of sampler s[2][3] is element 3i+j).
   const VarDecl* sampler_of(const Expr* e, int* element = nullptr) {
     if (element) *element = 0;
     if (e->kind == ExprKind::Index) {
@@ -147,7 +146,7 @@ class Lowerer {
       if (iv.empty() || !b.is_constant(iv[0], &c)) return nullptr;
       int sub = 0;
       const VarDecl* v = sampler_of(ix->base, &sub);
-      if (element) *element = sub + int(c);
+      if (element) *element = sub + int(c) * ix->type.leaf_count();
       return v;
     }
     if (e->kind != ExprKind::Ident) return nullptr;

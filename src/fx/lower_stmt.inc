@@ -198,8 +198,8 @@ void Lowerer::io_entries(const Type& t, const std::string& semantic, SourceLoc l
   size_t d = canon.find_last_not_of("0123456789");
   std::string stem = canon.substr(0, d + 1);
   int index = std::stoi(canon.substr(d + 1));
-  Type e = t.element();
-  int count = t.array_size ? t.array_size : 1;
+  Type e = t.leaf();
+  int count = t.leaf_count();
   int size = e.total_components();
   for (int a = 0; a < count; ++a) {
     int eb = base + a * size;

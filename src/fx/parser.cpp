@@ -473,14 +473,19 @@ StructDecl* Parser::parse_struct() {
   return s;
 }
 
-void Parser::parse_array_suffix(Type* t, bool* implicit) {
+void Parser::parse_array_suffix(Type* t, bool* implicit,
+                                std::vector<VarDecl::PendingSize>* pending) {
+  // `T a[3][4]` is an array of 3 T[4]; a typedef'd array T gets the new dimensions outside
+  // its own.
+  std::vector<int> dims;
+  SourceLoc last;
   while (peek().is_punct("[")) {
-    SourceLoc l = advance().loc;
+    SourceLoc l = last = advance().loc;
     int n = 0;
-    if (peek().is_punct("]") && implicit && !*implicit && t->array_size == 0) {
+    if (peek().is_punct("]") && implicit && !*implicit && t->array_size == 0 && dims.empty()) {
       *implicit = true;
       advance();
-      t->array_size = 1;  // sized by the checker from the initializer
+      dims.push_back(1);  // sized by the checker from the initializer
       continue;
     }
     if (peek().kind == TokenKind::IntLiteral && peek(1).is_punct("]")) {
@@ -489,6 +494,10 @@ void Parser::parse_array_suffix(Type* t, bool* implicit) {
       // A constant expression (e.g. a macro expanding to 2*4, or a static const int).
       Expr* e = parse_expr();
       n = fold_int(e);
+      if (n < 0 && pending && e) {
+        pending->push_back({int(dims.size()), e, l});
+        n = 1;  // until the checker folds it
+      }
     } else {
       n = -1;
     }
@@ -497,13 +506,21 @@ void Parser::parse_array_suffix(Type* t, bool* implicit) {
       diag().error("E2006", l, "array size must be a positive integer constant (at most 65536)");
       n = 1;
     }
-    long long total = (long long)(t->array_size ? t->array_size : 1) * n;
-    if (total > 65536) {
-      diag().error("E2006", l, "array is too large (more than 65536 elements)");
-      total = 1;
-    }
-    t->array_size = int(total);
+    dims.push_back(n);
   }
+  if (dims.empty()) return;
+  if (t->array_size) {
+    dims.push_back(t->array_size);
+    dims.insert(dims.end(), t->inner_dims.begin(), t->inner_dims.end());
+  }
+  long long total = 1;
+  for (int d : dims) total = std::min(total * d, 65537LL);
+  if (total > 65536) {
+    diag().error("E2006", last, "array is too large (more than 65536 elements)");
+    dims.assign(1, 1);
+  }
+  t->array_size = dims.front();
+  t->inner_dims.assign(dims.begin() + 1, dims.end());
 }
 
 // Integer constant folding for array sizes: literals, `static const int`s seen so far and
@@ -749,7 +766,7 @@ VarDecl* Parser::parse_var_tail(uint32_t storage, const Type& base, bool global)
   v->type = base;
   v->storage = storage;
   apply_packing(storage, &v->type);
-  parse_array_suffix(&v->type, &v->implicit_size);
+  parse_array_suffix(&v->type, &v->implicit_size, &v->pending_sizes);
   while (accept(":")) {
     if (peek().is_ident("register")) {
       advance();

@@ -209,8 +209,8 @@ std::vector<StateAssignment*> Parser::parse_state_blocks(const Type& t) {
     if (peek().is_punct("}")) diag().error("E2001", peek().loc, "a list of state blocks cannot end with ','");
   }
   expect("}");
-  int elements = t.array_size ? t.array_size : 1;
-  Type e = t.element();
+  int elements = t.leaf_count();
+  Type e = t.leaf();
   int want = elements * (e.is_numeric() || e.kind == Type::Kind::Struct ? e.components() : 1);
   if (blocks != want)
     diag().error("E2011", at, "a list of " + std::to_string(blocks) + " state block(s) for '" + t.str() + "', which has " +

@@ -62,7 +62,8 @@ class Parser {
   int parse_dimension();
   StructDecl* parse_struct();
   // [N][M]... after a name; `[]` sets *implicit (when allowed).
-  void parse_array_suffix(Type* t, bool* implicit = nullptr);
+  void parse_array_suffix(Type* t, bool* implicit = nullptr,
+                          std::vector<VarDecl::PendingSize>* pending = nullptr);
   int fold_int(const Expr* e) const;
   void apply_packing(uint32_t storage, Type* t) const;
 

@@ -102,6 +102,7 @@ const VarDecl* reads_variable(const Expr* e) {
 
 void Checker::declare_global(VarDecl* g) {
   auto& scope = scopes_.front();
+  fold_array_sizes(g);
   if (g->type.is_void()) diag().error("E3002", g->loc, "variable '" + g->name + "' cannot be void");
   if (opts_.effect && g->type.kind == Type::Kind::Struct && g->type.strct) {
     for (const FieldDecl& f : g->type.strct->fields)
@@ -152,7 +153,7 @@ void Checker::check_annotations(std::vector<Annotation>& anns) {
     size_t errors = diag().error_count();
     check_initializer(a.value, &a.type, a.implicit_size, true, a.loc);
     if (diag().error_count() != errors) continue;
-    if (a.type.is_numeric() || (a.type.array_size && a.type.element().is_numeric())) {
+    if (a.type.is_numeric() || (a.type.array_size && a.type.leaf().is_numeric())) {
       ConstValue cv;
       std::vector<Expr*> leaves;
       flatten_init(a.value, &leaves);
@@ -360,6 +361,7 @@ void Checker::check_compile(CompileExpr* c, bool in_state_block) {
 // ---- statements ----------------------------------------------------------------------------
 void Checker::declare_local(VarDecl* v) {
   if (is_patch(v->type)) v->storage |= kConst;
+  fold_array_sizes(v);
   if (v->type.is_void()) diag().error("E3002", v->loc, "variable '" + v->name + "' cannot be void");
   if (v->init) {
     check_initializer(v->init, &v->type, v->implicit_size, false, v->loc);

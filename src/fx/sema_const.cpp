@@ -2,6 +2,7 @@
 // labels and constant subscripts. Values are kept in double and converted with HLSL's
 // rules (int truncates toward zero, bool is != 0, float rounds to binary32); every scalar
 // of a vector or matrix is folded, row by row.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -41,7 +42,17 @@ bool integral(ScalarKind k) { return k == ScalarKind::Int || k == ScalarKind::Ui
 }  // namespace
 
 bool convert_const(const ConstValue& in, const Type& to, ConstValue* out) {
-  if (!to.is_numeric() && !(to.array_size && to.element().is_numeric())) return false;
+  if (to.leaf().kind == Type::Kind::Struct) {
+    // A struct (or an array of them) of numbers: component by component, each to its
+    // field's kind (array-size-expr.shader_test folds a member of a static const struct).
+    std::vector<ScalarKind> kinds;
+    if (!flat_kinds(to, &kinds) || kinds.empty() || in.v.size() != kinds.size()) return false;
+    out->type = to;
+    out->v.clear();
+    for (size_t i = 0; i < kinds.size(); ++i) out->v.push_back(to_scalar(kinds[i], in.v[i]));
+    return true;
+  }
+  if (!to.is_numeric() && !(to.array_size && to.leaf().is_numeric())) return false;
   int need = to.total_components();
   out->type = to;
   out->v.clear();
@@ -68,6 +79,36 @@ bool Checker::fold_int(const Expr* e, long long* out) const {
   if (!(std::fabs(v.v[0]) < 9.0e15)) return false;
   *out = (long long)v.v[0];
   return true;
+}
+
+void Checker::fold_array_sizes(VarDecl* v) {
+  if (v->pending_sizes.empty()) return;
+  for (const VarDecl::PendingSize& p : v->pending_sizes) {
+    Type t = expr(p.expr);
+    ConstValue cv;
+    long long n = -1;
+    if (!t.is_error() && t.is_numeric() && fold(p.expr, &cv) && cv.v.size() == 1 &&
+        std::fabs(cv.v[0]) < 1.0e9)
+      n = (long long)std::trunc(cv.v[0]);
+    if (n <= 0 || n > 65536) {
+      if (!t.is_error())
+        diag().error("E2006", p.loc,
+                     "array size must be a positive integer constant (at most 65536)");
+      n = 1;
+    }
+    if (p.dim == 0)
+      v->type.array_size = int(n);
+    else if (size_t(p.dim) <= v->type.inner_dims.size())
+      v->type.inner_dims[size_t(p.dim - 1)] = int(n);
+  }
+  v->pending_sizes.clear();
+  long long total = v->type.array_size ? v->type.array_size : 1;
+  for (int d : v->type.inner_dims) total = std::min(total * d, 65537LL);
+  if (total > 65536) {
+    diag().error("E2006", v->loc, "array is too large (more than 65536 elements)");
+    v->type.array_size = 1;
+    v->type.inner_dims.clear();
+  }
 }
 
 bool Checker::fold(const Expr* e, ConstValue* out) const {
@@ -203,8 +244,23 @@ bool Checker::fold(const Expr* e, ConstValue* out) const {
     }
     case ExprKind::Member: {
       auto* m = static_cast<const MemberExpr*>(e);
-      if (m->field >= 0 || m->components.empty()) return false;
       ConstValue x;
+      if (m->field >= 0) {
+        const Type& st = m->base->type;
+        if (st.kind != Type::Kind::Struct || st.array_size || !st.strct || !fold(m->base, &x) ||
+            x.type.kind != Type::Kind::Struct)
+          return false;
+        size_t off = 0;
+        for (int i = 0; i < m->field; ++i)
+          off += size_t(st.strct->fields[size_t(i)].type.total_components());
+        const Type& ft = st.strct->fields[size_t(m->field)].type;
+        size_t n = size_t(ft.total_components());
+        if (off + n > x.v.size()) return false;
+        out->type = ft;
+        out->v.assign(x.v.begin() + long(off), x.v.begin() + long(off + n));
+        return true;
+      }
+      if (m->components.empty()) return false;
       if (!fold(m->base, &x)) return false;
       out->type = Type::vector_of(x.type.scalar, int(m->components.size()));
       out->v.clear();
@@ -223,7 +279,7 @@ bool Checker::fold(const Expr* e, ConstValue* out) const {
       Type el = b.type.array_size ? b.type.element()
                 : b.type.kind == Type::Kind::Matrix ? Type::vector_of(b.type.scalar, b.type.cols)
                                                     : Type::scalar_of(b.type.scalar);
-      int n = el.components();
+      int n = el.total_components();
       if (size_t((i + 1) * n) > b.v.size()) return false;
       out->type = el;
       out->v.assign(b.v.begin() + i * n, b.v.begin() + (i + 1) * n);

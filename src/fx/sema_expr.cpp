@@ -58,16 +58,19 @@ bool objects_convertible(const Type& from, const Type& to) {
             (from.object == ObjectKind::Texture || to.object == ObjectKind::Texture);
   return ts || tt;
 }
-// The scalar kind of each component of an array or struct, flattened in order; false when
-// it holds an object.
-bool flat_kinds(const Type& t, std::vector<ScalarKind>* out) {
-  int count = t.array_size ? t.array_size : 1;
-  for (int a = 0; a < count; ++a) {
-    if (t.kind == Type::Kind::Struct && t.strct) {
-      for (const FieldDecl& f : t.strct->fields)
-        if (!flat_kinds(f.type, out)) return false;
-    } else if (t.element().is_numeric()) {
-      out->insert(out->end(), size_t(t.element().components()), t.scalar);
+}  // namespace
+
+bool flat_slots(const Type& t, std::vector<FlatSlot>* out) {
+  Type leaf = t.leaf();
+  for (int a = 0; a < t.leaf_count(); ++a) {
+    if (leaf.kind == Type::Kind::Struct && leaf.strct) {
+      for (const FieldDecl& f : leaf.strct->fields)
+        if (!flat_slots(f.type, out)) return false;
+    } else if (leaf.is_numeric()) {
+      out->insert(out->end(), size_t(leaf.components()),
+                  FlatSlot{false, leaf.scalar, ObjectKind::None});
+    } else if (leaf.kind == Type::Kind::Object) {
+      out->push_back(FlatSlot{true, ScalarKind::Float, leaf.object});
     } else {
       return false;
     }
@@ -75,12 +78,33 @@ bool flat_kinds(const Type& t, std::vector<ScalarKind>* out) {
   return true;
 }
 
+bool flat_kinds(const Type& t, std::vector<ScalarKind>* out) {
+  std::vector<FlatSlot> slots;
+  if (!flat_slots(t, &slots)) return false;
+  for (const FlatSlot& s : slots) {
+    if (s.object) return false;
+    out->push_back(s.scalar);
+  }
+  return true;
+}
+
+bool slots_match(const FlatSlot& a, const FlatSlot& b, bool kinds) {
+  if (a.object != b.object) return false;
+  if (a.object) return objects_convertible(Type::object_of(a.obj), Type::object_of(b.obj));
+  return !kinds || a.scalar == b.scalar;
+}
+
+namespace {
 // fxc (shader model 1-5): arrays and structs convert implicitly into one another when their
-// flattened components match one for one in number and kind (cast-componentwise-equal
-// .shader_test: float[4] to struct {float3; float;}, but not int[4] to float[4]).
+// flattened components match one for one in number and kind, objects at the same places
+// (cast-componentwise-equal.shader_test: float[4] to struct {float3; float;}, but not int[4]
+// to float[4]; struct {int2; Texture2D; float;} to struct {int[2]; Texture2D; float;}).
 bool aggregates_match(const Type& from, const Type& to) {
-  std::vector<ScalarKind> a, b;
-  return flat_kinds(from, &a) && flat_kinds(to, &b) && a == b;
+  std::vector<FlatSlot> a, b;
+  if (!flat_slots(from, &a) || !flat_slots(to, &b) || a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!slots_match(a[i], b[i], true)) return false;
+  return true;
 }
 }  // namespace
 
@@ -92,12 +116,12 @@ bool convertible(const Type& from, const Type& to, bool* trunc) {
        to_aggregate = to.array_size || to.kind == Type::Kind::Struct;
   if (from_aggregate && to_aggregate && aggregates_match(from, to)) return true;
   if (from.array_size || to.array_size) {
-    if (from.array_size != to.array_size) return false;
+    if (from.array_size != to.array_size || from.inner_dims != to.inner_dims) return false;
     if (from.kind == Type::Kind::Object || to.kind == Type::Kind::Object)
-      return objects_convertible(from.element(), to.element());
+      return objects_convertible(from.leaf(), to.leaf());
     if (from.kind == Type::Kind::Struct || to.kind == Type::Kind::Struct)
       return from.kind == to.kind && from.strct == to.strct;
-    return from.element().components() == to.element().components() && from.scalar == to.scalar;
+    return from.leaf().components() == to.leaf().components() && from.scalar == to.scalar;
   }
   if (from.kind == Type::Kind::Object || to.kind == Type::Kind::Object) return objects_convertible(from, to);
   if (from.kind == Type::Kind::Struct || to.kind == Type::Kind::Struct)
@@ -143,7 +167,8 @@ bool castable(const Type& from, const Type& to) {
   // (S)0, (float4)s: a scalar becomes anything numeric.
   if (is_scalarish(from) && (to.is_numeric() || to.kind == Type::Kind::Struct)) return true;
   auto flat = [](const Type& t) {
-    return t.is_numeric() || (t.array_size && t.element().is_numeric()) || t.kind == Type::Kind::Struct;
+    return t.is_numeric() || (t.array_size && t.leaf().is_numeric()) ||
+           t.kind == Type::Kind::Struct;
   };
   if (flat(from) && flat(to)) return from.total_components() >= to.total_components();
   return false;
@@ -550,7 +575,8 @@ Type Checker::construct(ConstructExpr* c) {
     Type t = expr(a);
     if (t.is_error()) {
       ok = false;
-    } else if (!t.is_numeric() && !(t.array_size && t.element().is_numeric()) && t.kind != Type::Kind::Struct) {
+    } else if (!t.is_numeric() && !(t.array_size && t.leaf().is_numeric()) &&
+               t.kind != Type::Kind::Struct) {
       diag().error("E3009", a->loc, "a constructor argument must be numeric, not '" + t.str() + "'");
       ok = false;
     } else {
@@ -570,6 +596,28 @@ Type Checker::construct(ConstructExpr* c) {
   return r;
 }
 
+namespace {
+// A local's brace list may hold objects where its type has them, scalars where it has
+// scalars (fxc: struct {int2; Texture2D; float;} a = {1, 2, tex, 4},
+// cast-componentwise-equal.shader_test). The leaves are typed.
+bool objects_in_place(const std::vector<Expr*>& leaves, const Type& target) {
+  std::vector<FlatSlot> want;
+  if (!flat_slots(target, &want)) return false;
+  size_t p = 0;
+  for (const Expr* leaf : leaves) {
+    std::vector<FlatSlot> got;
+    if (leaf->kind == ExprKind::InitList || leaf->kind == ExprKind::Compile ||
+        !flat_slots(leaf->type, &got))
+      return false;
+    for (const FlatSlot& g : got) {
+      if (p >= want.size() || !slots_match(g, want[p], false)) return false;
+      ++p;
+    }
+  }
+  return p == want.size();
+}
+}  // namespace
+
 // The scalars and objects of a brace list, nested lists flattened.
 void Checker::flatten_init(Expr* e, std::vector<Expr*>* leaves) {
   if (e->kind == ExprKind::InitList && !static_cast<InitListExpr*>(e)->is_sampler_state) {
@@ -583,7 +631,7 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
   auto* list = init->kind == ExprKind::InitList ? static_cast<InitListExpr*>(init) : nullptr;
   if (list && list->is_sampler_state) {
     Type el = target->element();
-    if (!is_sampler(el) || target->array_size > 1) {
+    if (!is_sampler(el) || target->leaf_count() > 1) {
       diag().error("E3002", init->loc, "cannot initialize '" + target->str() + "' with a sampler_state");
       return true;
     }
@@ -612,7 +660,7 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
     if (implicit_size) {
       // `float4 b[] = a;` takes its size from the array (or struct) it copies, when the
       // components fill whole elements (initializer-implicit-array.shader_test).
-      int per = target->element().components();
+      int per = target->components();  // one element's scalars
       bool aggregate = t.array_size || t.kind == Type::Kind::Struct;
       if (!aggregate || per <= 0 || t.total_components() % per != 0 || t.total_components() == 0) {
         diag().error("E2006", at, "an array without a size needs a brace-list initializer or an array of whole elements");
@@ -630,21 +678,22 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
   if (el.kind == Type::Kind::Object) {
     for (Expr* leaf : leaves) {
       if (leaf->kind == ExprKind::InitList) {  // sampler_state
-        Type one = el;
+        Type one = target->leaf();
         check_initializer(leaf, &one, false, global, leaf->loc);
       } else if (leaf->kind == ExprKind::Compile) {
         check_compile(static_cast<CompileExpr*>(leaf), false);
       } else {
         Type t = expr(leaf);
-        implicit_conversion(leaf, t, el, leaf->loc, "the initializer");
+        implicit_conversion(leaf, t, target->leaf(), leaf->loc, "the initializer");
       }
     }
     int count = int(leaves.size());
-    if (implicit_size) target->array_size = count > 0 ? count : 1;
-    if (count != (target->array_size ? target->array_size : 1))
-      diag().error("E3018", init->loc, "the initializer has " + std::to_string(count) + " element(s); '" +
-                                           target->str() + "' needs " +
-                                           std::to_string(target->array_size ? target->array_size : 1));
+    int per = target->element().leaf_count();  // objects in one element
+    if (implicit_size) target->array_size = count >= per && count % per == 0 ? count / per : 1;
+    if (count != target->leaf_count())
+      diag().error("E3018", init->loc,
+                   "the initializer has " + std::to_string(count) + " element(s); '" +
+                       target->str() + "' needs " + std::to_string(target->leaf_count()));
     return true;
   }
   int n = 0;
@@ -668,7 +717,8 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
       holds_object = true;
       continue;
     }
-    if (!t.is_numeric() && !(t.array_size && t.element().is_numeric()) && t.kind != Type::Kind::Struct) {
+    if (!t.is_numeric() && !(t.array_size && t.leaf().is_numeric()) &&
+        t.kind != Type::Kind::Struct) {
       diag().error("E3002", leaf->loc, "'" + t.str() + "' cannot be part of a numeric initializer");
       ok = false;
       continue;
@@ -677,7 +727,10 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
   }
   if (holds_object) {
     if (!global) {
-      diag().error("E3002", init->loc, "an initializer of '" + target->str() + "' cannot hold objects");
+      if (ok && !objects_in_place(leaves, *target))
+        diag().error("E3002", init->loc,
+                     "an initializer of '" + target->str() + "' holds objects where '" +
+                         target->str() + "' has none");
       return true;
     }
     // fxc keeps the variable and drops a default value whose types do not match.
@@ -686,7 +739,7 @@ bool Checker::check_initializer(Expr* init, Type* target, bool implicit_size, bo
     return false;
   }
   if (!ok) return true;
-  int per = el.components();
+  int per = el.total_components();
   if (implicit_size) {
     if (per <= 0 || n % per != 0 || n == 0) {
       diag().error("E3018", init->loc, "the initializer has " + std::to_string(n) +

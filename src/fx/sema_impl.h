@@ -36,6 +36,19 @@ struct ConstValue {
 };
 // Converts a folded value to `to` (implicit rules; int truncates toward zero, bool is != 0).
 bool convert_const(const ConstValue& in, const Type& to, ConstValue* out);
+// The scalar kind of each component of an array or struct, flattened in order; false when
+// it holds an object.
+bool flat_kinds(const Type& t, std::vector<ScalarKind>* out);
+// One scalar or object of a flattened array or struct.
+struct FlatSlot {
+  bool object;
+  ScalarKind scalar;
+  ObjectKind obj;
+};
+// Every scalar and object of `t` in order; false for a type that has neither (void, error).
+bool flat_slots(const Type& t, std::vector<FlatSlot>* out);
+// Both scalars (of the same kind when `kinds`) or both objects that convert.
+bool slots_match(const FlatSlot& a, const FlatSlot& b, bool kinds);
 
 class Checker {
  public:
@@ -84,6 +97,7 @@ class Checker {
   // ---- sema_const.cpp ---------------------------------------------------------------------
   bool fold(const Expr* e, ConstValue* out) const;
   bool fold_int(const Expr* e, long long* out) const;
+  void fold_array_sizes(VarDecl* v);
 
   // Diagnostics go to diags_, or nowhere while quiet_ > 0 (state values typed leniently).
   Diagnostics& diag() { return quiet_ > 0 ? sink_ : diags_; }

@@ -58,7 +58,7 @@ class LimitChecker {
     size_t digits = c.find_first_of("0123456789");
     std::string base = c.substr(0, digits);
     int index = digits == std::string::npos ? 0 : std::atoi(c.c_str() + digits);
-    int count = t.array_size ? t.array_size : 1;
+    int count = t.leaf_count();
     int last = index + count - 1;
     bool sm3 = p_.major >= 3;
     if (pixel() && !output && (base == "VPOS" || base == "VFACE") && !sm3)

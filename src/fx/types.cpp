@@ -4,23 +4,32 @@
 
 namespace fxr::fx {
 
-int Type::components() const {
-  switch (kind) {
-    case Kind::Scalar: return 1;
-    case Kind::Vector: return cols;
-    case Kind::Matrix: return rows * cols;
-    case Kind::Struct: {
+static int leaf_components(const Type& t) {
+  switch (t.kind) {
+    case Type::Kind::Scalar:
+      return 1;
+    case Type::Kind::Vector:
+      return t.cols;
+    case Type::Kind::Matrix:
+      return t.rows * t.cols;
+    case Type::Kind::Struct: {
       int n = 0;
-      if (strct)
-        for (const FieldDecl& f : strct->fields) n += f.type.total_components();
+      if (t.strct)
+        for (const FieldDecl& f : t.strct->fields) n += f.type.total_components();
       return n;
     }
     default: return 0;
   }
 }
 
+int Type::components() const {
+  int n = leaf_components(*this);
+  for (int d : inner_dims) n *= d;
+  return n;
+}
+
 bool Type::same_as(const Type& o) const {
-  if (kind != o.kind || array_size != o.array_size) return false;
+  if (kind != o.kind || array_size != o.array_size || inner_dims != o.inner_dims) return false;
   switch (kind) {
     case Kind::Scalar: return true;  // scalar kinds convert freely; shapes matter
     case Kind::Vector: return cols == o.cols;
@@ -65,6 +74,7 @@ std::string Type::str() const {
     }
   }
   if (array_size) os << "[" << array_size << "]";
+  for (int d : inner_dims) os << "[" << d << "]";
   return os.str();
 }
 

@@ -317,7 +317,7 @@ std::vector<int> allocate_samplers(const CompiledShader& c, ShaderStage stage) {
     if (find(i)) continue;
     const fx::VarDecl* tex = i < ls.sampler_textures.size() ? ls.sampler_textures[i] : nullptr;
     Var x{ls.samplers[i], tex ? ls.sampler_elements[i] : 0, tex, 0, 1, -1};
-    x.declared = std::max((tex ? tex : ls.samplers[i])->type.array_size, 1);
+    x.declared = (tex ? tex : ls.samplers[i])->type.leaf_count();
     vars.push_back(x);
   }
   // combined first, then plain; each in declaration order

@@ -1,0 +1,154 @@
+// Arrays as fxc sees them, each case a small .shader_test run end to end (compile at
+// ps_2_0, draw, probe): arrays of arrays (vkd3d nested-arrays, array-size-expr,
+// initializer-local-array, initializer-struct, entry-point-semantics) and array sizes folded
+// from constants that only the checker can evaluate (array-dimension, array-size-expr).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "host/shader_test.h"
+
+using fxr::host::BlockStatus;
+using fxr::host::run_shader_test_text;
+using fxr::host::ShaderTestOptions;
+using fxr::host::ShaderTestResult;
+
+namespace {
+
+// Every block of `text` passes (a `fail` shader passes when it is rejected).
+void expect_all_pass(const char* name, const char* text, size_t blocks) {
+  ShaderTestResult r = run_shader_test_text(name, text, ShaderTestOptions{});
+  EXPECT_EQ(r.blocks.size(), blocks) << name;
+  for (const auto& b : r.blocks)
+    EXPECT_EQ(b.status, BlockStatus::Passed)
+        << name << " line " << b.line << " [" << b.section << "]: " << b.message;
+}
+
+}  // namespace
+
+TEST(ShaderSemanticsArrays, ArraysOfArraysKeepTheirShape) {
+  // T a[2][3] is two T[3]: a[1][2] is element 5, a[2] is out of bounds, a uniform float
+  // c[2][3] takes six registers in element order, and an unsized first dimension is sized
+  // from the initializer in whole T[3].
+  expect_all_pass("nested", R"(
+[pixel shader]
+float4 main() : sv_target
+{
+    float4 a[2][3] = {
+        11, 12, 13, 14, 21, 22, 23, 24, 31, 32, 33, 34,
+        41, 42, 43, 44, 51, 52, 53, 54, 61, 62, 63, 64,
+    };
+    return a[1][2] + a[0][1];
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (82, 84, 86, 88)
+
+[pixel shader fail]
+uniform float4 color[2][3];
+
+float4 main() : sv_target
+{
+    return color[2][1];
+}
+
+[pixel shader]
+uniform float color[2][3];
+
+float4 main() : sv_target
+{
+    return float4(color[1][0], color[0][0], color[1][2], color[0][2]);
+}
+
+[test]
+uniform  0 float4 0.1 0.0 0.0 0.0
+uniform  4 float4 0.2 0.0 0.0 0.0
+uniform  8 float4 0.3 0.0 0.0 0.0
+uniform 12 float4 0.4 0.0 0.0 0.0
+uniform 16 float4 0.5 0.0 0.0 0.0
+uniform 20 float4 0.6 0.0 0.0 0.0
+draw quad
+probe (0, 0) rgba (0.4, 0.1, 0.6, 0.3)
+
+[pixel shader]
+float4 main() : sv_target
+{
+    float2 arr[][3] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+    return float4(arr[1][0], arr[1][2]);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (7, 8, 11, 12)
+)",
+                  7);
+}
+
+TEST(ShaderSemanticsArrays, StructsHoldAndFormArraysOfArrays) {
+  // A struct member float4 m[3][2] and an array of structs s[2][2] index twice; the
+  // struct array's dynamic-free copy keeps every element.
+  expect_all_pass("nested-struct", R"(
+[pixel shader]
+struct stu
+{
+    float x;
+    float4 m[3][2];
+};
+
+float4 main() : sv_target
+{
+    struct stu v = {
+        1,
+        11, 12, 13, 14, 21, 22, 23, 24,
+        31, 32, 33, 34, 41, 42, 43, 44,
+        51, 52, 53, 54, 61, 62, 63, 64,
+    };
+    struct stu w[2][2] = {v, v, v, v};
+    w[1][0].m[2][1].x = 100;
+    return w[1][0].m[2][1] + v.m[1][0].w;
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (134, 96, 97, 98)
+)",
+                  2);
+}
+
+TEST(ShaderSemanticsArrays, ArraySizesFoldInTheChecker) {
+  // fxc folds an array size that is a float (truncated), an element of a static const
+  // array, or a member of a static const struct; a size that folds to zero is rejected.
+  expect_all_pass("sizes", R"(
+[pixel shader]
+static const float sizes[3] = {0.5, 2.9, 4};
+static const struct
+{
+    float f;
+    float2x2 m[2];
+} s = {0, 1, 1, 1, 1, 1, 1, 3.5, 1};
+
+float4 main() : sv_target
+{
+    float a[4.1] = {1, 2, 3, 4};
+    float b[sizes[1]] = {5, 6};
+    float c[s.m[1]._21] = {7, 8, 9};
+    return float4(a[3], b[1], c[2], 0);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (4, 6, 9, 0)
+
+[pixel shader fail]
+static const float sizes[3] = {0.5, 2.9, 4};
+
+float4 main() : sv_target
+{
+    float b[sizes[0]];
+    b[0] = 1;
+    return b[0];
+}
+)",
+                  3);
+}
