@@ -19,7 +19,7 @@ Camera default_camera(int width, int height) {
 
 Renderer::Renderer(const RenderSettings& s)
     : settings_(s),
-      pipeline_(raster::PipelineConfig{s.threads, s.tile_size, s.d3d10_pixel_centers}),
+      pipeline_(raster::PipelineConfig{s.threads, s.tile_size, s.d3d10_pixel_centers, s.isa}),
       target_(s.width, s.height, s.color_format),
       depth_(s.width, s.height, s.depth_format) {
   for (unsigned i = 0; i < pipeline_.threads(); ++i) machines_.push_back(std::make_unique<interp::Machine>(s.isa));

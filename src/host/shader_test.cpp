@@ -389,7 +389,7 @@ struct RenderTargetSlot {
 class Runner {
  public:
   Runner(const std::string& name, const ShaderTestOptions& o)
-      : name_(name), opts_(o), pipeline_(raster::PipelineConfig{o.threads, 64, false}) {
+      : name_(name), opts_(o), pipeline_(raster::PipelineConfig{o.threads, 64, false, o.isa}) {
     for (unsigned i = 0; i < pipeline_.threads(); ++i) machines_.push_back(std::make_unique<interp::Machine>(o.isa));
     constants_.assign(kConstantFloats, 0.0f);
     rts_[0].present = true;

@@ -11,18 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "interp/isa.h"
 #include "interp/program.h"
 
 namespace fxr::interp {
 
 inline constexpr int kMaxLanes = 64;
 inline constexpr int kLaneChunk = 16;  // lanes are processed in chunks of this many
-
-enum class Isa : uint8_t { Scalar, Generic, Sse4, Avx2, Avx512 };
-const char* isa_name(Isa isa);
-bool parse_isa(const std::string& s, Isa* out);  // "scalar", "generic", "sse4", "avx2", "avx512"
-bool isa_supported(Isa isa);                     // does this CPU run it?
-Isa best_isa();                                  // the widest supported
 
 // Per-worker interpreter state: the register file and the constants of the last program.
 class Machine {

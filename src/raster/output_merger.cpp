@@ -207,6 +207,7 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
   p.early_depth = p.depth_test && monotone && !ps.writes_depth && !ps.may_discard &&
                   !p.alpha_test && !p.stencil;
   p.direct = p.unorm && !p.blend && p.write_mask == 0xf && !p.alpha_test && !p.stencil;
+  p.batched = p.unorm && !p.stencil && !p.direct;
   return p;
 }
 
@@ -312,6 +313,22 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
 
 uint64_t merge_batch(const OutputMergerPlan& p, const MergeBatch& b) {
   if (p.direct) return merge_batch_direct(p, b);
+  if (p.batched) return merge_batch_blend(p, b);
+  return merge_batch_scalar(p, b);
+}
+
+uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
+  switch (p.isa) {
+    case interp::Isa::Sse4: return sse4::merge_batch_blend(p, b);
+    case interp::Isa::Avx2: return avx2::merge_batch_blend(p, b);
+    case interp::Isa::Avx512: return avx512::merge_batch_blend(p, b);
+    case interp::Isa::Scalar:
+    case interp::Isa::Generic: break;
+  }
+  return generic::merge_batch_blend(p, b);
+}
+
+uint64_t merge_batch_scalar(const OutputMergerPlan& p, const MergeBatch& b) {
   uint64_t written = 0;
   for (int q = 0; q < b.num_quads; ++q) {
     unsigned m = static_cast<unsigned>(b.live >> (4 * q)) & 0xfu;

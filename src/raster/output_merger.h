@@ -57,6 +57,10 @@ struct OutputMergerPlan {
   // takes a direct path (same results as merge_pixel, which the reference uses: the tests
   // compare the two).
   bool direct = false;
+  // Unorm8 target without stencil, otherwise any state: merge_batch takes the batched path of
+  // blend_batch.cpp (same results as merge_pixel; compared by the tests).
+  bool batched = false;
+  interp::Isa isa = interp::Isa::Generic;  // which build of the batched kernel runs
 };
 
 OutputMergerPlan make_output_merger_plan(const DrawCall& call);
@@ -136,5 +140,16 @@ struct MergeBatch {
   const uint32_t* zq = nullptr;
 };
 uint64_t merge_batch(const OutputMergerPlan& plan, const MergeBatch& batch);
+
+// merge_batch's path when plan.batched (blend_batch_isa.cpp, the build of plan.isa);
+// callable on its own for the tests.
+uint64_t merge_batch_blend(const OutputMergerPlan& plan, const MergeBatch& batch);
+namespace generic { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
+namespace sse4 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
+namespace avx2 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
+namespace avx512 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
+
+// merge_batch through merge_quad only: the scalar twin of the batched paths.
+uint64_t merge_batch_scalar(const OutputMergerPlan& plan, const MergeBatch& batch);
 
 }  // namespace fxr::raster

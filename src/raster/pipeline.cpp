@@ -82,6 +82,7 @@ DrawStats Pipeline::draw(const DrawCall& call) {
   TileContext ctx;
   ctx.call = &call;
   ctx.om = make_output_merger_plan(call);
+  ctx.om.isa = config_.isa;
   ctx.grid = grid;
   ctx.chunks = chunks.data();
   ctx.num_chunks = num_chunks;

@@ -37,6 +37,7 @@
 #include <memory>
 #include <vector>
 
+#include "interp/isa.h"
 #include "raster/raster_state.h"
 #include "raster/targets.h"
 
@@ -108,6 +109,7 @@ struct PipelineConfig {
   unsigned threads = 0;  // 0: hardware concurrency
   int tile_size = 64;    // pixels, a positive multiple of 8
   bool d3d10_pixel_centers = false;  // sample at (i + 0.5, j + 0.5) instead of (i, j)
+  interp::Isa isa = interp::best_isa();  // the raster kernels' build (same bits on every one)
 };
 
 struct DrawStats {

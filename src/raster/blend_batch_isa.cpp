@@ -1,0 +1,303 @@
+// The output merger's batched path (compiled once per ISA, like the interpreter: CMake
+// defines FXR_ISA to the namespace) for A8R8G8B8 targets without stencil: alpha test,
+// depth test, blend and colour write mask over a whole shader batch in structure-of-arrays
+// form, one loop per operation and channel with the state's switch outside the loop.
+//
+// merge_pixel is the scalar twin: every expression here is the one it evaluates, in the same
+// order (the build has -ffp-contract=off), so results are identical bit for bit, which
+// tests/raster_blend_batch_test.cpp checks on random states and colours.
+//
+// Order: a batch can hold quads of several triangles, and two of them may cover the same
+// pixel. Alpha test and source saturation depend only on the shader's output, and the depth
+// test runs quad by quad in submission order, so those are exact as they are. The blend reads
+// the destination, so the batch is blended in runs of quads with distinct positions: within a
+// run, gathering every destination first is the same as reading each just before its write.
+#include <cstddef>
+#include <cstring>
+
+#include "raster/formats.h"
+#include "raster/output_merger.h"
+
+#ifndef FXR_ISA
+#error "blend_batch_isa.cpp is compiled per ISA with FXR_ISA defined"
+#endif
+
+namespace fxr::raster::FXR_ISA {
+
+namespace {
+
+using Plane = float[kBatchLanes];
+
+size_t pixel_index(int width, int x, int y) {
+  return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+}
+
+// Lanes of `mask` (bit per lane) whose alpha passes "alpha FUNC ref".
+template <typename Pred>
+uint64_t alpha_pass_bits(const float* alpha, int n, Pred pass) {
+  uint64_t bits = 0;
+  for (int l = 0; l < n; ++l) bits |= static_cast<uint64_t>(pass(alpha[l]) ? 1 : 0) << l;
+  return bits;
+}
+
+uint64_t alpha_test_bits(Cmp func, const float* a, float ref, int n) {
+  switch (func) {
+    case Cmp::Never:
+      return 0;
+    case Cmp::Less:
+      return alpha_pass_bits(a, n, [ref](float v) { return v < ref; });
+    case Cmp::Equal:
+      return alpha_pass_bits(a, n, [ref](float v) { return v == ref; });
+    case Cmp::LessEqual:
+      return alpha_pass_bits(a, n, [ref](float v) { return v <= ref; });
+    case Cmp::Greater:
+      return alpha_pass_bits(a, n, [ref](float v) { return v > ref; });
+    case Cmp::NotEqual:
+      return alpha_pass_bits(a, n, [ref](float v) { return v != ref; });
+    case Cmp::GreaterEqual:
+      return alpha_pass_bits(a, n, [ref](float v) { return v >= ref; });
+    case Cmp::Always:
+      break;
+  }
+  return ~uint64_t{0};
+}
+
+// factor[l] for channel c (3 = alpha) of blend factor b, as merge_pixel's blend_factor.
+void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s, const Plane* d, int lo,
+                  int hi, float* out) {
+  switch (b) {
+    case Blend::Zero:
+      for (int l = lo; l < hi; ++l) out[l] = 0.0f;
+      return;
+    case Blend::One:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f;
+      return;
+    case Blend::SrcColor:
+      for (int l = lo; l < hi; ++l) out[l] = s[c][l];
+      return;
+    case Blend::InvSrcColor:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f - s[c][l];
+      return;
+    case Blend::SrcAlpha:
+      for (int l = lo; l < hi; ++l) out[l] = s[3][l];
+      return;
+    case Blend::InvSrcAlpha:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f - s[3][l];
+      return;
+    case Blend::DestAlpha:
+      for (int l = lo; l < hi; ++l) out[l] = d[3][l];
+      return;
+    case Blend::InvDestAlpha:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f - d[3][l];
+      return;
+    case Blend::DestColor:
+      for (int l = lo; l < hi; ++l) out[l] = d[c][l];
+      return;
+    case Blend::InvDestColor:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f - d[c][l];
+      return;
+    case Blend::SrcAlphaSat:
+      if (c == 3) {
+        for (int l = lo; l < hi; ++l) out[l] = 1.0f;
+        return;
+      }
+      for (int l = lo; l < hi; ++l) {
+        float inv = 1.0f - d[3][l];
+        out[l] = s[3][l] < inv ? s[3][l] : inv;
+      }
+      return;
+    case Blend::BlendFactor:
+      for (int l = lo; l < hi; ++l) out[l] = p.blend_factor[c];
+      return;
+    case Blend::InvBlendFactor:
+      for (int l = lo; l < hi; ++l) out[l] = 1.0f - p.blend_factor[c];
+      return;
+    case Blend::BothSrcAlpha:  // expanded by make_output_merger_plan
+    case Blend::BothInvSrcAlpha:
+      break;
+  }
+  for (int l = lo; l < hi; ++l) out[l] = 0.0f;
+}
+
+// out = s OP d with factors fs, fd, as merge_pixel's blend_op.
+void blend_plane(BlendOp op, const float* s, const float* fs, const float* d, const float* fd,
+                 int lo, int hi, float* out) {
+  switch (op) {
+    case BlendOp::Add:
+      for (int l = lo; l < hi; ++l) out[l] = s[l] * fs[l] + d[l] * fd[l];
+      return;
+    case BlendOp::Subtract:
+      for (int l = lo; l < hi; ++l) out[l] = s[l] * fs[l] - d[l] * fd[l];
+      return;
+    case BlendOp::RevSubtract:
+      for (int l = lo; l < hi; ++l) out[l] = d[l] * fd[l] - s[l] * fs[l];
+      return;
+    case BlendOp::Min:
+      for (int l = lo; l < hi; ++l) out[l] = s[l] < d[l] ? s[l] : d[l];
+      return;
+    case BlendOp::Max:
+      for (int l = lo; l < hi; ++l) out[l] = s[l] > d[l] ? s[l] : d[l];
+      return;
+  }
+  for (int l = lo; l < hi; ++l) out[l] = s[l];
+}
+
+// float_to_unorm8 of one value, written without branches so lane loops vectorize.
+uint32_t unorm8_bits(float x) {
+  float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
+  s = s < 1.0f ? s : 1.0f;
+  return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
+}
+
+// Bytes of the packed pixel that the colour write mask lets through (byte 0 red .. 3 alpha).
+uint32_t write_byte_mask(uint32_t write_mask) {
+  uint32_t m = 0;
+  for (int c = 0; c < 4; ++c) {
+    if (write_mask & (1u << c)) m |= 0xffu << (8 * c);
+  }
+  return m;
+}
+
+// Pixel address of lane i of quad q.
+uint8_t* lane_pixel(RenderTarget& rt, const MergeBatch& b, int q, int i) {
+  return &rt.unorm8[pixel_index(rt.width, b.x[q] + (i & 1), b.y[q] + (i >> 1)) * 4];
+}
+
+bool quad_inside(const RenderTarget& rt, const MergeBatch& b, int q) {
+  return b.x[q] + 1 < rt.width && b.y[q] + 1 < rt.height;
+}
+
+// The four stored pixels of quad q (a dead lane reads as 0): two rows of two when the quad
+// lies inside the target, lane by lane at its edge.
+void load_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live, uint32_t out[4]) {
+  const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+  if (m == 0xfu && quad_inside(rt, b, q)) {
+    std::memcpy(out, lane_pixel(rt, b, q, 0), 8);
+    std::memcpy(out + 2, lane_pixel(rt, b, q, 2), 8);
+    return;
+  }
+  for (int i = 0; i < 4; ++i) {
+    out[i] = 0;
+    if (m >> i & 1u) std::memcpy(&out[i], lane_pixel(rt, b, q, i), 4);
+  }
+}
+
+// Stores the live lanes of quad q; returns how many.
+uint64_t store_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live,
+                    const uint32_t px[4]) {
+  const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+  if (m == 0xfu && quad_inside(rt, b, q)) {
+    std::memcpy(lane_pixel(rt, b, q, 0), px, 8);
+    std::memcpy(lane_pixel(rt, b, q, 2), px + 2, 8);
+    return 4;
+  }
+  uint64_t n = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (!(m >> i & 1u)) continue;
+    std::memcpy(lane_pixel(rt, b, q, i), &px[i], 4);
+    ++n;
+  }
+  return n;
+}
+
+struct BlendScratch {
+  alignas(64) Plane s[4];   // saturated source
+  alignas(64) Plane d[4];   // destination
+  alignas(64) Plane fs[4];  // source factors
+  alignas(64) Plane fd[4];  // destination factors
+  alignas(64) Plane out[4];
+  alignas(64) uint32_t dest[kBatchLanes];  // destination pixels as stored (0: dead lane)
+  alignas(64) uint32_t packed[kBatchLanes];
+};
+
+// Blends and stores the live lanes of quads [q0, q1), whose positions are distinct.
+uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
+                   BlendScratch& w) {
+  RenderTarget& rt = *p.target;
+  const int lo = 4 * q0, hi = 4 * q1;
+  const bool reads_dest = p.blend || p.write_mask != 0xf;
+  if (reads_dest) {
+    for (int q = q0; q < q1; ++q) load_quad(rt, b, q, live, &w.dest[4 * q]);
+    for (int c = 0; c < 4; ++c) {
+      for (int l = lo; l < hi; ++l) {
+        w.d[c][l] = unorm8_to_float(static_cast<uint8_t>(w.dest[l] >> (8 * c)));
+      }
+    }
+  }
+  const Plane* out = w.s;
+  if (p.blend) {
+    for (int c = 0; c < 4; ++c) {
+      const bool alpha = c == 3;
+      factor_plane(p, alpha ? p.src_alpha : p.src, c, w.s, w.d, lo, hi, w.fs[c]);
+      factor_plane(p, alpha ? p.dest_alpha : p.dest, c, w.s, w.d, lo, hi, w.fd[c]);
+      blend_plane(alpha ? p.op_alpha : p.op, w.s[c], w.fs[c], w.d[c], w.fd[c], lo, hi, w.out[c]);
+    }
+    out = w.out;
+  }
+  for (int l = lo; l < hi; ++l) {
+    w.packed[l] = unorm8_bits(out[0][l]) | unorm8_bits(out[1][l]) << 8 |
+                  unorm8_bits(out[2][l]) << 16 | unorm8_bits(out[3][l]) << 24;
+  }
+  const uint32_t keep = ~write_byte_mask(p.write_mask);
+  if (keep != 0) {  // masked channels keep the destination's bytes
+    for (int l = lo; l < hi; ++l) w.packed[l] = (w.dest[l] & keep) | (w.packed[l] & ~keep);
+  }
+  uint64_t written = 0;
+  for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
+  return written;
+}
+
+}  // namespace
+
+uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
+  BlendScratch w;
+  const int n = 4 * b.num_quads;
+  for (int c = 0; c < 4; ++c) {
+    const float* src = b.color + static_cast<size_t>(c) * kBatchLanes;
+    for (int l = 0; l < n; ++l) {  // merge_pixel's saturate
+      float v = src[l] > 0.0f ? src[l] : 0.0f;
+      w.s[c][l] = v < 1.0f ? v : 1.0f;
+    }
+  }
+  uint64_t live = b.live;
+  if (p.alpha_test) live &= alpha_test_bits(p.alpha_func, w.s[3], p.alpha_ref, n);
+
+  if (p.depth_test) {  // quad by quad, in order: later quads see earlier depth writes
+    DepthStencil& ds = *p.depth_stencil;
+    for (int q = 0; q < b.num_quads; ++q) {
+      unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+      if (!m) continue;
+      uint32_t* row0 = ds.depth.data() + pixel_index(ds.width, b.x[q], b.y[q]);
+      uint32_t* const rows[2] = {row0, b.y[q] + 1 < ds.height ? row0 + ds.width : row0};
+      uint32_t zq[4];
+      if (b.zq) {
+        for (int i = 0; i < 4; ++i) zq[i] = b.zq[4 * q + i];
+      } else {
+        stored_depth4(p, b.z + 4 * q, zq);
+      }
+      unsigned pass = p.depth_quad(rows, zq, m, p.depth_write);
+      live &= ~(uint64_t{m & ~pass} << (4 * q));
+    }
+  }
+
+  uint64_t written = 0;
+  int start = 0;
+  uint64_t seen = 0;  // quads of the run by position modulo 16 x 16 pixels: a cheap filter
+  for (int q = 0; q < b.num_quads; ++q) {
+    const uint64_t bit = uint64_t{1} << ((b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3);
+    bool repeats = false;
+    if (seen & bit) {
+      for (int k = start; k < q && !repeats; ++k) repeats = b.x[k] == b.x[q] && b.y[k] == b.y[q];
+    }
+    if (repeats) {
+      written += blend_run(p, b, live, start, q, w);
+      start = q;
+      seen = 0;
+    }
+    seen |= bit;
+  }
+  written += blend_run(p, b, live, start, b.num_quads, w);
+  return written;
+}
+
+}  // namespace fxr::raster::FXR_ISA
