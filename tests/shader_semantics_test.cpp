@@ -422,3 +422,107 @@ float4 main() : sv_target
 )",
                   3);
 }
+
+TEST(ShaderSemantics, HexLiteralsBeyondIntAreUnsigned) {
+  // As in C, 0xfffffffe does not fit int and is a uint (fxc compiles it into a uint at
+  // shader model 1-3, where the value stays 4294967294 as a float); a decimal literal stays
+  // signed, so 3000000000 into a uint is a negative constant and rejected.
+  expect_all_pass("hex", R"(
+[pixel shader]
+float4 main() : sv_target
+{
+    uint u = 0xfffffffe;
+    return float4((float)u - 4294967040.0, 0xff, 0, 0);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (256, 255, 0, 0)
+
+[pixel shader fail]
+float4 main() : sv_target
+{
+    uint x = 3000000000;
+    return float4(x, 0.0, 0.0, 0.0);
+}
+)",
+                  3);
+}
+
+TEST(ShaderSemantics, OverloadsPreferTheSameKindWhenTruncating) {
+  // int2 into func(int) drops a component; into func(uint) it also changes kind: fxc
+  // calls func(int) (and func(uint) for a uint2).
+  expect_all_pass("overload-kind", R"(
+[pixel shader]
+float func(int arg) { return 0.25; }
+float func(uint arg) { return 0.5; }
+
+float4 main() : sv_target
+{
+    return float4(func(int2(1, 1)), func(uint2(1, 1)), 0, 0);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (0.25, 0.5, 0, 0)
+)",
+                  2);
+}
+
+TEST(ShaderSemantics, Float1IsNotFloatWhereFxcSaysSo) {
+  // float and float1 overloads are two functions (a call of either is ambiguous); an int1
+  // is not a subscript; a float1 does not mix with a matrix in step, nor go to dst; as a
+  // value it is a scalar.
+  expect_all_pass("float1", R"(
+[pixel shader]
+void func(float arg) {}
+void func(float1 arg) {}
+
+float4 main() : sv_target
+{
+    float1 a = {2};
+    float4 v = {1, 2, 3, 4};
+    return v * a + step(a, 3);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (3, 5, 7, 9)
+
+[pixel shader fail]
+void func(float arg) {}
+void func(float1 arg) {}
+
+float4 main() : sv_target
+{
+    float1 x = {1.0};
+    func(x);
+    return 1.0;
+}
+
+[pixel shader fail]
+float4 main() : sv_target
+{
+    float4 vec = {0, 1, 2, 3};
+    int1 idx = {3};
+    return vec[idx];
+}
+
+[pixel shader fail]
+float4 main() : sv_target
+{
+    float2x2 a = {1, 2, 3, 4};
+    float1 b = {3};
+    step(a, b);
+    return 0;
+}
+
+[pixel shader fail]
+float4 main() : sv_target
+{
+    float1 b = 0;
+    return dst(b, b);
+}
+)",
+                  6);
+}

@@ -40,6 +40,11 @@ struct Type {
   int array_size = 0;  // 0: not an array
   std::vector<int> inner_dims;  // the sizes of the element's dimensions (empty unless nested)
   bool row_major = false;  // matrix packing (affects only register allocation, not math)
+  // A scalar spelled as a one-component vector (float1, vector<int, 1>). It behaves as a
+  // scalar except where fxc keeps the two apart: overload signatures, subscripts, dst, and
+  // intrinsics that would mix it with a matrix (function-overload, vector-indexing,
+  // distance, ldexp, step .shader_test).
+  bool vector1 = false;
   // Object types as spelled (Texture2DArray, SamplerComparisonState); empty when the
   // kind says it all. For `fxr info` and diagnostics only.
   std::string spelling;

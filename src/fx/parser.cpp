@@ -124,6 +124,7 @@ bool builtin_type(const std::string& name, Type* out) {
   auto digit = [](char c) { return c >= '1' && c <= '4'; };
   if (rest.size() == 1 && digit(rest[0])) {
     *out = Type::vector_of(k, rest[0] - '0');
+    out->vector1 = rest[0] == '1';
     return true;
   }
   if (rest.size() == 3 && digit(rest[0]) && rest[1] == 'x' && digit(rest[2])) {
@@ -354,6 +355,7 @@ bool Parser::parse_type(Type* out, bool allow_struct_def) {
     if (is_vector) {
       if (r < 1 || r > 4) diag().error("E2006", t.loc, "vector size must be 1 to 4");
       *out = Type::vector_of(k, r < 1 || r > 4 ? 4 : r);
+      out->vector1 = r == 1;
     } else {
       if (r < 1 || r > 4 || c < 1 || c > 4) diag().error("E2006", t.loc, "matrix size must be 1 to 4");
       *out = Type::matrix_of(k, r < 1 || r > 4 ? 4 : r, c < 1 || c > 4 ? 4 : c);

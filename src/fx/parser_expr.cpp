@@ -450,7 +450,12 @@ Expr* Parser::parse_primary() {
   switch (t.kind) {
     case TokenKind::IntLiteral: {
       auto* lit = ast_.make<LiteralExpr>(l);
-      bool is_unsigned = t.text.find_first_of("uU") != std::string::npos;
+      // As in C, a hexadecimal or octal literal that does not fit int is unsigned (fxc:
+      // `uint u = 0xfffffffe` compiles at shader model 1-3, cast-to-int.shader_test), while
+      // a decimal one stays signed (`uint x = 3000000000` fails, sm1-const-folding).
+      bool radix = t.text.size() > 1 && t.text[0] == '0';
+      bool is_unsigned =
+          t.text.find_first_of("uU") != std::string::npos || (radix && t.int_value > 0x7fffffffu);
       lit->lit_type = Type::scalar_of(is_unsigned ? ScalarKind::Uint : ScalarKind::Int);
       lit->value = double(t.int_value);
       advance();

@@ -174,6 +174,7 @@ bool same_signature(const FunctionDecl* a, const FunctionDecl* b) {
   for (size_t i = 0; i < a->params.size(); ++i) {
     const Type &x = a->params[i]->type, &y = b->params[i]->type;
     if (!x.same_as(y) || (x.is_numeric() && x.scalar != y.scalar)) return false;
+    if (x.kind == Type::Kind::Scalar && x.vector1 != y.vector1) return false;  // float, float1
   }
   return true;
 }
@@ -509,7 +510,9 @@ int conversion_cost(const Type& from, const Type& to) {
   if (from.is_error()) return 0;
   if (!convertible(from, to, &trunc)) return -1;
   if (from.same_as(to)) return from.is_numeric() && from.scalar != to.scalar ? 1 : 0;
-  if (trunc) return 4;
+  // Dropping components costs more when the kind changes too (fxc: func(int2(1, 1)) calls
+  // func(int), not func(uint), function-overload.shader_test).
+  if (trunc) return from.is_numeric() && to.is_numeric() && from.scalar != to.scalar ? 5 : 4;
   if (from.is_numeric() && from.components() == 1) return 2;
   return 3;
 }

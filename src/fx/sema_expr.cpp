@@ -537,7 +537,8 @@ Type Checker::index(IndexExpr* ix) {
   Type b = expr(ix->base);
   Type i = expr(ix->index);
   if (b.is_error()) return b;
-  if (!i.is_error() && (!i.is_numeric() || i.components() != 1)) {
+  // fxc (shader model 1-5): an int1 is not a subscript (vector-indexing.shader_test).
+  if (!i.is_error() && (!i.is_numeric() || i.components() != 1 || i.vector1)) {
     diag().error("E3007", ix->index->loc, "a subscript must be a scalar, not '" + i.str() + "'");
     return Type::error();
   }

@@ -33,12 +33,14 @@ namespace {
 // float1x1) cannot be mixed. An error type when they are.
 Type elementwise_shape(const std::vector<Type>& args, bool* trunc) {
   ScalarKind k = args[0].scalar;
-  bool vectors = false, matrices = false;
+  bool vectors = false, matrices = false, vector1 = false;
   int rows = 4, cols = 4;
   *trunc = false;
   for (const Type& a : args) {
     k = common_base(k, a.scalar);
-    if (a.kind == Type::Kind::Vector) {
+    if (a.vector1) {
+      vector1 = true;  // mixes with no matrix; otherwise a scalar
+    } else if (a.kind == Type::Kind::Vector) {
       vectors = true;
       cols = std::min(cols, int(a.cols));
     } else if (a.kind == Type::Kind::Matrix) {
@@ -47,7 +49,7 @@ Type elementwise_shape(const std::vector<Type>& args, bool* trunc) {
       cols = std::min(cols, int(a.cols));
     }
   }
-  if (vectors && matrices) return Type::error();
+  if ((vectors || vector1) && matrices) return Type::error();
   for (const Type& a : args)
     if ((a.kind == Type::Kind::Vector && a.cols != cols) || (a.kind == Type::Kind::Matrix && (a.rows != rows || a.cols != cols)))
       *trunc = true;
@@ -274,7 +276,8 @@ Type Checker::intrinsic_type(CallExpr* c, int raw_id, const std::vector<Type>& a
     // (lit.shader_test, distance.shader_test).
     for (int i = 0; i < n; ++i) {
       const Type& a = args[size_t(i)];
-      bool ok = a.kind == Type::Kind::Scalar || (id == Intrinsic::dst && a.kind == Type::Kind::Vector && a.cols == 4);
+      bool ok = (a.kind == Type::Kind::Scalar && !(id == Intrinsic::dst && a.vector1)) ||
+                (id == Intrinsic::dst && a.kind == Type::Kind::Vector && a.cols == 4);
       if (!ok) {
         diag().error("E3005", c->args[size_t(i)]->loc, "'" + name + "' takes " + (id == Intrinsic::lit ? "scalars" : "scalars or 4-component vectors") +
                                                         ", not '" + a.str() + "'");

@@ -57,7 +57,9 @@ std::string Type::str() const {
   switch (kind) {
     case Kind::Void: os << "void"; break;
     case Kind::Error: os << "<error>"; break;
-    case Kind::Scalar: os << scalar_name(scalar); break;
+    case Kind::Scalar:
+      os << scalar_name(scalar) << (vector1 ? "1" : "");
+      break;
     case Kind::Vector: os << scalar_name(scalar) << int(cols); break;
     case Kind::Matrix: os << scalar_name(scalar) << int(rows) << "x" << int(cols); break;
     case Kind::Struct: os << "struct " << (strct ? strct->name : "?"); break;
