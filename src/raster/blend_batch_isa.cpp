@@ -262,7 +262,7 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   uint64_t live = b.live;
   if (p.alpha_test) live &= alpha_test_bits(p.alpha_func, w.s[3], p.alpha_ref, n);
 
-  if (p.depth_test) {  // quad by quad, in order: later quads see earlier depth writes
+  if (p.depth_test && !b.depth_tested) {  // quad by quad, in order: later quads see earlier depth writes
     DepthStencil& ds = *p.depth_stencil;
     for (int q = 0; q < b.num_quads; ++q) {
       unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;

@@ -280,7 +280,7 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
   for (int q = 0; q < b.num_quads; ++q) {
     unsigned live = static_cast<unsigned>(b.live >> (4 * q)) & 0xfu;
     if (!live) continue;
-    if (p.depth_test) {
+    if (p.depth_test && !b.depth_tested) {
       DepthStencil& ds = *p.depth_stencil;
       uint32_t* row0 = ds.depth.data() + pixel_index(ds.width, b.x[q], b.y[q]);
       uint32_t* const rows[2] = {row0, b.y[q] + 1 < ds.height ? row0 + ds.width : row0};

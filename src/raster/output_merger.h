@@ -138,6 +138,9 @@ struct MergeBatch {
   const float* color = nullptr;
   const float* z = nullptr;
   const uint32_t* zq = nullptr;
+  // The rasterizer already depth tested these lanes (early depth) and the draw writes no
+  // depth, so the buffer is unchanged and the late test would repeat the same answer.
+  bool depth_tested = false;
 };
 uint64_t merge_batch(const OutputMergerPlan& plan, const MergeBatch& batch);
 

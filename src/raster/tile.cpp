@@ -157,6 +157,7 @@ void TileRasterizer::flush() {
   m.color = s_.color.data();
   m.z = ps_.writes_depth ? s_.depth.data() : s_.z;
   m.zq = ctx_.need_z ? s_.zq : nullptr;
+  m.depth_tested = ctx_.om.early_depth && !ctx_.om.depth_write;
   s_.stats.quads_shaded += static_cast<uint64_t>(nq);
   s_.stats.pixels_written += merge_batch(ctx_.om, m);
   s_.num_quads = 0;
