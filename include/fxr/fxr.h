@@ -194,6 +194,15 @@ enum class Simd : uint8_t { Best, Scalar, Generic, Sse4, Avx2, Avx512 };
 bool simd_supported(Simd simd);
 const char* simd_name(Simd simd);
 
+// How precisely shaders are evaluated (`fxr bench --precision`; the trade-off bench/report
+// measures). Exact: IEEE single precision by the rules above (the default). Fast: pow, exp2,
+// log2 and normalize's 1/sqrt by cheaper approximations (relative error about 1e-5), still
+// identical for every thread count and SIMD width. DoubleReference: the draw's coverage and
+// depth decisions as Exact, but vertex and pixel shaders, interpolation and blending evaluated
+// again in double precision with libm's functions: one thread, many times slower; it is the
+// reference the error figures are measured against, not a rendering mode.
+enum class Precision : uint8_t { Exact, Fast, DoubleReference };
+
 struct RenderOptions {
   int width = 512, height = 512;
   unsigned threads = 0;  // 0: all cores
@@ -202,6 +211,7 @@ struct RenderOptions {
   bool d3d10_pixel_centers = false;
   bool float_target = false;  // A32B32G32R32F instead of A8R8G8B8
   bool depth_d32f = false;    // D32F instead of D24S8
+  Precision precision = Precision::Exact;
   std::array<float, 4> clear_color = {32.0f / 255.0f, 32.0f / 255.0f, 64.0f / 255.0f, 1.0f};
   float clear_depth = 1.0f;
 };

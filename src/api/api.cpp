@@ -359,6 +359,9 @@ Result<Renderer> Renderer::create(const RenderOptions& o) {
   s.d3d10_pixel_centers = o.d3d10_pixel_centers;
   s.color_format = o.float_target ? raster::ColorFormat::A32B32G32R32F : raster::ColorFormat::A8R8G8B8;
   s.depth_format = o.depth_d32f ? raster::DepthFormat::D32F : raster::DepthFormat::D24S8;
+  s.precision = o.precision == Precision::Fast              ? host::Precision::Fast
+                : o.precision == Precision::DoubleReference ? host::Precision::DoubleReference
+                                                            : host::Precision::Exact;
   for (int i = 0; i < 4; ++i) s.clear_color[i] = o.clear_color[size_t(i)];
   s.clear_depth = o.clear_depth;
   impl->renderer = std::make_unique<host::Renderer>(s);

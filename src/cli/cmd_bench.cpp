@@ -1,6 +1,8 @@
 // fxr bench: renders one of the peers' benchmark scenes K times in one process after a
 // warm-up and prints the peers' RESULT line. Scenes, meshes and matrices are those of
 // ../shared/peers/src/mesa_bench.cpp (NOTES.md), so the figures compare like with like.
+#include <fxr/fxr.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,13 +11,12 @@
 #include <filesystem>
 #include <thread>
 
-#include <fxr/fxr.h>
-
 #include "commands.h"
 
 namespace fxr::cli {
 
-LoadOptions load_options(const std::vector<std::string>& defines, const std::vector<std::string>& includes);
+LoadOptions load_options(const std::vector<std::string>& defines,
+                         const std::vector<std::string>& includes);
 bool parse_simd(const std::string& s, Simd* out);
 void print(const Status& s);
 
@@ -61,14 +62,17 @@ int run_bench(const BenchOptions& o) {
   }
   std::string peers = find_peers(o.peers_dir);
   if (peers.empty()) {
-    std::fprintf(stderr, "fxr bench: error E6001: cannot find the peers folder (give --peers DIR or FXR_PEERS)\n");
+    std::fprintf(
+        stderr,
+        "fxr bench: error E6001: cannot find the peers folder (give --peers DIR or FXR_PEERS)\n");
     return 1;
   }
   std::string mesh_path = o.mesh;
   if (mesh_path.empty()) {
     if (std::string(sc->mesh) == "sphere_1m") {
       const char* work = std::getenv("PEERS_WORK");
-      std::string base = work ? work : (std::filesystem::temp_directory_path() / "fxr-peers").string();
+      std::string base =
+          work ? work : (std::filesystem::temp_directory_path() / "fxr-peers").string();
       mesh_path = base + "/scenes/sphere_1m.glb";
     } else {
       mesh_path = peers + "/scenes/" + sc->mesh + ".glb";
@@ -95,6 +99,23 @@ int run_bench(const BenchOptions& o) {
     std::fprintf(stderr, "fxr bench: error E6004: bad --simd '%s'\n", o.simd.c_str());
     return 2;
   }
+  if (o.precision == "exact") {
+    ro.precision = Precision::Exact;
+  } else if (o.precision == "fast") {
+    ro.precision = Precision::Fast;
+  } else if (o.precision == "double") {
+    ro.precision = Precision::DoubleReference;
+  } else {
+    std::fprintf(stderr, "fxr bench: error E6004: bad --precision '%s' (exact, fast or double)\n",
+                 o.precision.c_str());
+    return 2;
+  }
+  if (o.depth_format != "d24s8" && o.depth_format != "d32f") {
+    std::fprintf(stderr, "fxr bench: error E6004: bad --depth-format '%s' (d24s8 or d32f)\n",
+                 o.depth_format.c_str());
+    return 2;
+  }
+  ro.depth_d32f = o.depth_format == "d32f";
   auto renderer = Renderer::create(ro);
   if (!renderer) {
     print(renderer.status());
@@ -119,7 +140,8 @@ int run_bench(const BenchOptions& o) {
     for (int i = 0; i < 16; ++i) {
       float t = float(i) / 16.0f;
       draws.push_back({cover_quad(2.0f - 0.1f * float(i)),
-                       {0.5f + 0.5f * std::cos(2.0f * kPi * t), 0.5f + 0.5f * std::cos(2.0f * kPi * (t - 1.0f / 3.0f)),
+                       {0.5f + 0.5f * std::cos(2.0f * kPi * t),
+                        0.5f + 0.5f * std::cos(2.0f * kPi * (t - 1.0f / 3.0f)),
                         0.5f + 0.5f * std::cos(2.0f * kPi * (t - 2.0f / 3.0f)), 0.25f}});
     }
   } else if (name == "phong_ps_torus") {
@@ -142,7 +164,8 @@ int run_bench(const BenchOptions& o) {
         return 1;
       }
     }
-    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (f >= o.warmup) {
       times.push_back(ms);
       last = dt;
@@ -150,14 +173,24 @@ int run_bench(const BenchOptions& o) {
   }
   std::vector<double> sorted = times;
   std::sort(sorted.begin(), sorted.end());
-  double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
-                                    : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
-  unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::printf("RESULT scene=%s driver=fxr threads=%u size=%dx%d median_ms=%.3f min_ms=%.3f max_ms=%.3f "
-              "frames=%d simd=%s vertex_ms=%.3f raster_ms=%.3f triangles=%llu quads=%llu\n",
-              sc->name, threads, w, h, median, sorted.front(), sorted.back(), o.frames, simd_name(ro.simd),
-              last.vertex_ms, last.raster_ms, static_cast<unsigned long long>(last.triangles),
-              static_cast<unsigned long long>(last.quads_shaded));
+  double median = sorted.size() % 2
+                      ? sorted[sorted.size() / 2]
+                      : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+  // The double reference runs on the calling thread whatever --threads says.
+  unsigned threads = ro.precision == Precision::DoubleReference ? 1u
+                     : o.threads                                ? o.threads
+                                 : std::max(1u, std::thread::hardware_concurrency());
+  const double mpix_s = double(w) * double(h) / (median * 1e3);
+  const double mtri_s = double(last.triangles) / (median * 1e3);
+  std::printf(
+      "RESULT scene=%s driver=fxr threads=%u size=%dx%d median_ms=%.3f min_ms=%.3f max_ms=%.3f "
+      "frames=%d simd=%s precision=%s depth=%s mpix_s=%.2f mtri_s=%.3f vertex_ms=%.3f "
+      "raster_ms=%.3f "
+      "triangles=%llu quads=%llu\n",
+      sc->name, threads, w, h, median, sorted.front(), sorted.back(), o.frames, simd_name(ro.simd),
+      o.precision.c_str(), o.depth_format.c_str(), mpix_s, mtri_s, last.vertex_ms, last.raster_ms,
+      static_cast<unsigned long long>(last.triangles),
+      static_cast<unsigned long long>(last.quads_shaded));
   if (!o.output.empty()) {
     Status st = renderer->write_image(o.output);
     if (!st) {

@@ -48,6 +48,8 @@ struct BenchOptions {
   std::string peers_dir;
   std::string mesh;
   std::string output;
+  std::string precision = "exact";  // exact | fast | double
+  std::string depth_format = "d24s8";  // d24s8 | d32f
 };
 
 struct CompileOptions {

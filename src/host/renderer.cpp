@@ -5,6 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "host/reference_render.h"
+#include "interp/approximate.h"
+
 namespace fxr::host {
 
 using raster::kBatchLanes;
@@ -81,6 +84,7 @@ const fx::LoweredShader* Renderer::compile(const fx::Effect& effect, const fx::C
   if (auto it = cache_.find(key); it != cache_.end()) return it->second.get();
   auto out = std::make_unique<fx::LoweredShader>();
   if (!effect.compile_shader(target, keep, false, out.get(), diags)) return nullptr;
+  if (settings_.precision == Precision::Fast) interp::approximate_transcendentals(&out->program);
   // Bounded cache: specialisations of animated parameters would otherwise accumulate.
   if (cache_.size() > 256) cache_.clear();
   return (cache_[key] = std::move(out)).get();
@@ -381,7 +385,30 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   dc.pixel_shader = &pshader;
   dc.target = &target_;
   dc.depth_stencil = &depth_;
-  raster::DrawStats ds = pipeline_.draw(dc);
+  raster::DrawStats ds;
+  if (settings_.precision == Precision::DoubleReference) {
+    ReferenceDraw rd;
+    rd.call = &dc;
+    rd.vs = vs;
+    rd.ps = ps;
+    rd.vertex_count = nv;
+    rd.vertex_input = [&](size_t input, size_t vertex) {
+      const InputFetch& f = fetch[input];
+      if (f.stream.data && f.component < f.stream.stride)
+        return f.stream.data[vertex * size_t(f.stream.stride) + size_t(f.component)];
+      return f.component == 3 ? 1.0f : 0.0f;
+    };
+    rd.position_first = pos_first;
+    rd.varying_of_output = varying_of_output;
+    rd.color_first = color_first;
+    rd.color_count = color_count;
+    rd.vs_samplers = vs_table;
+    rd.ps_samplers = ps_table;
+    rd.d3d10_pixel_centers = settings_.d3d10_pixel_centers;
+    ds = draw_double_reference(rd);
+  } else {
+    ds = pipeline_.draw(dc);
+  }
   if (stats) {
     stats->raster_ms += ms_since(t2);
     stats->raster.triangles_in += ds.triangles_in;

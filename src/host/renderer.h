@@ -31,6 +31,13 @@ struct Camera {
 // origin, up +y, PerspectiveFovLH 45 degrees, near 0.1, far 100.
 Camera default_camera(int width, int height);
 
+// How precisely shaders are evaluated (issue 9's speed/error trade-off). Exact: the rules of
+// RULES.md (the default). Fast: the transcendental ops replaced by cheaper approximations
+// (interp::approximate_transcendentals). DoubleReference: vertex and pixel shaders, the
+// interpolation and the blend evaluated again in double after the float draw's coverage and
+// depth decisions (host/reference_render.h): slow, one thread, a reference for error figures.
+enum class Precision : uint8_t { Exact, Fast, DoubleReference };
+
 struct RenderSettings {
   int width = 512, height = 512;
   unsigned threads = 0;
@@ -39,6 +46,7 @@ struct RenderSettings {
   bool d3d10_pixel_centers = false;
   raster::ColorFormat color_format = raster::ColorFormat::A8R8G8B8;
   raster::DepthFormat depth_format = raster::DepthFormat::D24S8;
+  Precision precision = Precision::Exact;
   float clear_color[4] = {32.0f / 255.0f, 32.0f / 255.0f, 64.0f / 255.0f, 1.0f};
   float clear_depth = 1.0f;
   // Texture files given by the host (--texture NAME=FILE), used when an effect's textures are

@@ -202,3 +202,68 @@ static inline float lane_atan2(float y, float x) {
 static inline float lane_sign(float a) { return a > 0.0f ? 1.0f : (a < 0.0f ? -1.0f : 0.0f); }
 static inline float lane_isnan(float a) { return a != a ? 1.0f : 0.0f; }
 static inline float lane_isinf(float a) { return lane_abs(a) == bits_to_float(0x7f800000u) ? 1.0f : 0.0f; }
+
+// ---- the Fast precision's approximations (interp/approximate.h) ----------------------------
+// Coefficients: minimax fits (Remez) made for these ranges; errors as stated in opcodes.def.
+
+// 1/sqrt(a) for a > 0 from the classic estimate 0x5f375a86 - bits/2 and two Newton steps;
+// 0, negative and NaN give 0 (as nrmrsq), +inf gives 0.
+static inline float lane_nrmrsq_fast(float a) {
+  float y = bits_to_float(0x5f375a86u - (float_to_bits(a) >> 1));
+  float h = 0.5f * a;
+  y = y * (1.5f - h * y * y);
+  y = y * (1.5f - h * y * y);
+  const float inf = bits_to_float(0x7f800000u);
+  y = a == inf ? 0.0f : y;
+  return a > 0.0f ? y : 0.0f;
+}
+
+// 2^x = 2^n 2^f, n = round(x), |f| <= 1/2, 2^f by a degree-4 polynomial.
+static inline float lane_exp2_fast(float x) {
+  float xc = x > 128.0f ? 128.0f : x;
+  xc = xc < -150.0f ? -150.0f : xc;  // NaN passes both clamps
+  float n = lane_floor(xc + 0.5f);
+  float f = xc - n;
+  float p = 0.009685711446219806f;
+  p = p * f + 0.05592202568630888f;
+  p = p * f + 0.2402186549345061f;
+  p = p * f + 0.6931210358591873f;
+  p = p * f + 1.000000151080806f;
+  float ns = n == n ? n : 0.0f;
+  int32_t ni = small_float_to_int(ns);
+  int32_t n1 = ni >> 1, n2 = ni - n1;
+  float s1 = bits_to_float(static_cast<uint32_t>(n1 + 127) << 23);
+  float s2 = bits_to_float(static_cast<uint32_t>(n2 + 127) << 23);
+  return (p * s1) * s2;
+}
+
+// log2(x) = e + u g(u), m = 1 + u in [3/4, 3/2), g a degree-5 polynomial; special values as
+// lane_log2.
+static inline float lane_log2_fast(float x) {
+  uint32_t u = float_to_bits(x);
+  int32_t e = static_cast<int32_t>((u >> 23) & 0xff) - 127;
+  float m = bits_to_float((u & 0x007fffffu) | 0x3f800000u);
+  bool big = m > 1.5f;
+  m = big ? m * 0.5f : m;
+  e = big ? e + 1 : e;
+  float t = m - 1.0f;
+  float g = -0.15623731400571908f;
+  g = g * t + 0.29764354326612097f;
+  g = g * t - 0.369448203236417f;
+  g = g * t + 0.4810621566349644f;
+  g = g * t - 0.7211674083474792f;
+  g = g * t + 1.4426932182658296f;
+  float r = static_cast<float>(e) + t * g;
+  const float inf = bits_to_float(0x7f800000u), nan = bits_to_float(0x7fc00000u);
+  bool zero_or_denormal = (u & 0x7f800000u) == 0;
+  r = zero_or_denormal ? -inf : r;
+  r = x == inf ? inf : r;
+  r = ((x < 0.0f) & !zero_or_denormal) ? nan : r;
+  r = x != x ? x : r;
+  return r;
+}
+
+static inline float lane_pow_fast(float x, float y) {
+  float r = lane_exp2_fast(y * lane_log2_fast(lane_abs(x)));
+  return y == 0.0f ? 1.0f : r;
+}
