@@ -526,3 +526,93 @@ float4 main() : sv_target
 )",
                   6);
 }
+
+TEST(ShaderSemantics, TypedefsKeepTheMajorityTheyWereMadeUnder) {
+  // A typedef made under #pragma pack_matrix(row_major) stays row_major after a later
+  // pragma, and column_major on it is an error; an array typedef made without a pragma
+  // stays column_major; `options: column-major row-major` is column-major.
+  expect_all_pass("typedef-majority", R"(
+[pixel shader]
+#pragma pack_matrix(row_major)
+typedef float2x2 mat_t;
+#pragma pack_matrix(column_major)
+uniform mat_t m;
+
+float4 main() : sv_target
+{
+    return float4(m[0], m[1]);
+}
+
+[test]
+uniform  0 float4 0.1 0.2 0.0 0.0
+uniform  4 float4 0.3 0.4 0.0 0.0
+draw quad
+probe (0, 0) rgba (0.1, 0.2, 0.3, 0.4)
+
+[pixel shader fail]
+#pragma pack_matrix(row_major)
+typedef float2x2 mat_t;
+uniform column_major mat_t m;
+
+float4 main() : sv_target
+{
+    return 0;
+}
+
+[pixel shader]
+typedef float2x2 myarray_t[2];
+#pragma pack_matrix(row_major)
+uniform myarray_t a;
+
+float4 main() : sv_target
+{
+    return float4(a[0][0], a[1][1]);
+}
+
+[test]
+uniform  0 float4 0.3 0.0 0.0 0.0
+uniform  4 float4 0.4 0.0 0.0 0.0
+uniform  8 float4 0.0 0.5 0.0 0.0
+uniform 12 float4 0.0 0.6 0.0 0.0
+draw quad
+probe (0, 0) rgba (0.3, 0.4, 0.5, 0.6)
+
+[require]
+options: column-major row-major
+
+[pixel shader]
+uniform float2x2 m;
+
+float4 main() : sv_target
+{
+    return float4(m[0], m[1]);
+}
+
+[test]
+uniform  0 float4 0.1 0.2 0.0 0.0
+uniform  4 float4 0.3 0.4 0.0 0.0
+draw quad
+probe (0, 0) rgba (0.1, 0.3, 0.2, 0.4)
+)",
+                  7);
+}
+
+TEST(ShaderSemantics, AnObjectInAUniformDefaultIsAVariableRead) {
+  // fxc drops nothing silently outside effects: {tex, 4} as a uniform struct's default
+  // value reads the variable tex.
+  expect_all_pass("default-object", R"(
+[pixel shader fail]
+Texture2D tex;
+struct
+{
+    Texture2D t;
+    float a;
+} apple = {tex, 4};
+
+float4 main() : sv_target
+{
+    return 0;
+}
+)",
+                  1);
+}

@@ -40,6 +40,10 @@ struct Type {
   int array_size = 0;  // 0: not an array
   std::vector<int> inner_dims;  // the sizes of the element's dimensions (empty unless nested)
   bool row_major = false;  // matrix packing (affects only register allocation, not math)
+  // The packing was fixed when the type was named: a typedef made under #pragma pack_matrix
+  // or with row_major / column_major, or an array typedef (majority-pragma.shader_test).
+  // Later pragmas leave it; the opposite modifier is an error.
+  bool packing_fixed = false;
   // A scalar spelled as a one-component vector (float1, vector<int, 1>). It behaves as a
   // scalar except where fxc keeps the two apart: overload signatures, subscripts, dst, and
   // intrinsics that would mix it with a matrix (function-overload, vector-indexing,

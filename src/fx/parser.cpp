@@ -577,23 +577,26 @@ int Parser::fold_int(const Expr* e) const {
 }
 
 // Matrices without row_major/column_major take the packing of the last
-// `#pragma pack_matrix` before them.
-void Parser::apply_packing(uint32_t storage, Type* t) const {
-  if (storage & kRowMajor) {
-    t->row_major = true;
+// `#pragma pack_matrix` before them, unless their typedef fixed it.
+void Parser::apply_packing(uint32_t storage, Type* t) {
+  if (storage & (kRowMajor | kColumnMajor)) {
+    bool row = (storage & kRowMajor) != 0;
+    if (t->kind == Type::Kind::Matrix && t->packing_fixed && t->row_major != row)
+      diag().error("E2018", peek().loc,
+                   std::string("a ") + (row ? "row_major" : "column_major") + " modifier on '" +
+                       t->str() + "', whose typedef is " + (row ? "column_major" : "row_major"));
+    t->row_major = row;
+    t->packing_fixed = true;
     return;
   }
-  if (storage & kColumnMajor) {
-    t->row_major = false;
-    return;
-  }
-  if (t->kind != Type::Kind::Matrix) return;
+  if (t->kind != Type::Kind::Matrix || t->packing_fixed) return;
   for (const PragmaDirective& p : pragmas_) {
     if (p.token_index > pos_) break;
     if (p.name != "pack_matrix") continue;
     for (const Token& a : p.args) {
       if (a.is_ident("row_major")) t->row_major = true;
       if (a.is_ident("column_major")) t->row_major = false;
+      if (a.is_ident("row_major") || a.is_ident("column_major")) t->packing_fixed = true;
     }
   }
 }
@@ -676,6 +679,9 @@ void Parser::parse_typedef() {
     std::string name = expect_name("a type name");
     Type tt = t;
     parse_array_suffix(&tt);
+    // An array typedef's matrices keep the packing they have now, column_major without a
+    // pragma (majority-pragma.shader_test).
+    if (tt.array_size && tt.kind == Type::Kind::Matrix) tt.packing_fixed = true;
     if (!name.empty()) {
       Type existing;
       if (builtin_type(name, &existing))

@@ -65,7 +65,7 @@ class Parser {
   void parse_array_suffix(Type* t, bool* implicit = nullptr,
                           std::vector<VarDecl::PendingSize>* pending = nullptr);
   int fold_int(const Expr* e) const;
-  void apply_packing(uint32_t storage, Type* t) const;
+  void apply_packing(uint32_t storage, Type* t);
 
   // ---- declarations (parser.cpp) ------------------------------------------------------------
   void top_level();

@@ -113,7 +113,17 @@ void Checker::declare_global(VarDecl* g) {
       }
   }
   if (g->init) {
-    if (!check_initializer(g->init, &g->type, g->implicit_size, true, g->loc)) g->init = nullptr;
+    if (!check_initializer(g->init, &g->type, g->implicit_size, true, g->loc)) {
+      // Outside effects the dropped value still counts: an object named in a uniform's
+      // default value is a variable read (default-values.shader_test: {tex, 4}).
+      const VarDecl* read =
+          !opts_.effect && !(g->storage & kStatic) ? reads_variable(g->init) : nullptr;
+      if (read)
+        diag().error("E3019", g->init->loc,
+                     "the default value of '" + g->name + "' reads the variable '" + read->name +
+                         "'; it must be a constant expression");
+      g->init = nullptr;
+    }
     // Shader and state objects name other objects (`PixelShader b = a;`); values do not.
     bool value = g->type.kind != Type::Kind::Object;
     const VarDecl* read = g->init && value && !(g->storage & kStatic) ? reads_variable(g->init) : nullptr;

@@ -481,10 +481,13 @@ void Runner::require(const Section& s) {
       continue;
     }
     if (take(&r, "options:")) {
+      // Both given: column-major wins, as with fxc's /Zpc /Zpr (majority-pragma.shader_test).
+      bool row = false, column = false;
       for (const std::string& w : split_ws(r)) {
-        if (w == "row-major") row_major_ = true;
-        if (w == "column-major") row_major_ = false;
+        row |= w == "row-major";
+        column |= w == "column-major";
       }
+      row_major_ = row && !column;
       continue;
     }
     // Capabilities this runner provides: point sizes and sprites (points are drawn as
