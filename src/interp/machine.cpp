@@ -11,7 +11,9 @@ static const OpInfo kOps[] = {
 #undef FXR_OP
 };
 
-const OpInfo& op_info(Op op) { return kOps[int(op)]; }
+const OpInfo& op_info(Op op) {
+  return kOps[int(op)];
+}
 
 void Program::finalize() {
   static std::atomic<uint64_t> next{1};
@@ -20,11 +22,16 @@ void Program::finalize() {
 
 const char* isa_name(Isa isa) {
   switch (isa) {
-    case Isa::Scalar: return "scalar";
-    case Isa::Generic: return "generic";
-    case Isa::Sse4: return "sse4";
-    case Isa::Avx2: return "avx2";
-    case Isa::Avx512: return "avx512";
+    case Isa::Scalar:
+      return "scalar";
+    case Isa::Generic:
+      return "generic";
+    case Isa::Sse4:
+      return "sse4";
+    case Isa::Avx2:
+      return "avx2";
+    case Isa::Avx512:
+      return "avx512";
   }
   return "?";
 }
@@ -43,9 +50,12 @@ bool isa_supported(Isa isa) {
   __builtin_cpu_init();
   switch (isa) {
     case Isa::Scalar:
-    case Isa::Generic: return true;
-    case Isa::Sse4: return __builtin_cpu_supports("sse4.2");
-    case Isa::Avx2: return __builtin_cpu_supports("avx2");
+    case Isa::Generic:
+      return true;
+    case Isa::Sse4:
+      return __builtin_cpu_supports("sse4.2");
+    case Isa::Avx2:
+      return __builtin_cpu_supports("avx2");
     case Isa::Avx512:
       return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
              __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
@@ -72,10 +82,12 @@ void Machine::bind(const Program& p) {
     float* dst = regs_[c.reg];
     for (int l = 0; l < kMaxLanes; ++l) dst[l] = c.value;
   }
+  steps_ = plan_steps(p);
   bound_uid_ = p.uid;
 }
 
-void run_texture(const Program& p, const Instr& in, float* const* R, int lanes, const Sampler* const* samplers) {
+void run_texture(const Program& p, const Instr& in, float* const* R, int lanes,
+                 const Sampler* const* samplers) {
   const TexOperands& t = p.textures[in.a];
   const Sampler* s = (samplers && t.sampler < p.num_samplers) ? samplers[t.sampler] : nullptr;
   if (!s) {  // the unbound sampler: (0, 0, 0, 1)
@@ -105,11 +117,21 @@ void Machine::run(const Program& p, const float* const* inputs, int lanes, uint6
     regs_[p.input_regs[i]] = const_cast<float*>(inputs[i]);
   if (lanes > kMaxLanes) lanes = kMaxLanes;
   switch (isa_) {
-    case Isa::Scalar: run_program_scalar(p, regs_.data(), lanes, live, samplers); break;
-    case Isa::Generic: generic::run_program(p, regs_.data(), lanes, live, samplers); break;
-    case Isa::Sse4: sse4::run_program(p, regs_.data(), lanes, live, samplers); break;
-    case Isa::Avx2: avx2::run_program(p, regs_.data(), lanes, live, samplers); break;
-    case Isa::Avx512: avx512::run_program(p, regs_.data(), lanes, live, samplers); break;
+    case Isa::Scalar:
+      run_program_scalar(p, regs_.data(), lanes, live, samplers);
+      break;
+    case Isa::Generic:
+      generic::run_program(p, steps_.data(), steps_.size(), regs_.data(), lanes, live, samplers);
+      break;
+    case Isa::Sse4:
+      sse4::run_program(p, steps_.data(), steps_.size(), regs_.data(), lanes, live, samplers);
+      break;
+    case Isa::Avx2:
+      avx2::run_program(p, steps_.data(), steps_.size(), regs_.data(), lanes, live, samplers);
+      break;
+    case Isa::Avx512:
+      avx512::run_program(p, steps_.data(), steps_.size(), regs_.data(), lanes, live, samplers);
+      break;
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "interp/isa.h"
 #include "interp/program.h"
+#include "interp/superinstructions.h"
 
 namespace fxr::interp {
 
@@ -39,13 +40,14 @@ class Machine {
   std::vector<float, std::allocator<float>> storage_;
   std::vector<float*> regs_;
   float* base_ = nullptr;
+  std::vector<Step> steps_;  // the bound program as the SIMD machines run it
 };
 
 // Entry points of the per-ISA kernels (machine_isa.cpp).
-#define FXR_DECLARE_ISA(ns)                                                                  \
-  namespace ns {                                                                             \
-  void run_program(const Program& p, float* const* regs, int lanes, uint64_t* live,          \
-                   const Sampler* const* samplers);                                          \
+#define FXR_DECLARE_ISA(ns)                                                                   \
+  namespace ns {                                                                              \
+  void run_program(const Program& p, const Step* steps, size_t num_steps, float* const* regs, \
+                   int lanes, uint64_t* live, const Sampler* const* samplers);                \
   }
 FXR_DECLARE_ISA(generic)
 FXR_DECLARE_ISA(sse4)

@@ -5,10 +5,14 @@
 // into a local array and then copied to the destination: registers may alias (d == a is
 // common, the allocator reuses a dying source), and without the copy GCC versions the loop
 // on a run-time overlap check whose scalar fallback is the one taken.
+// The program runs as Steps (superinstructions.h): single instructions, and dot products and
+// normalizes computed chunk by chunk in vector registers with one store per register written.
+// A full batch (64 lanes) takes a build of the loops with a constant trip count.
 #include <cstdint>
 #include <cstring>
 
 #include "interp/machine.h"
+#include "interp/superinstructions.h"
 
 #ifndef FXR_ISA
 #error "machine_isa.cpp is compiled per ISA with FXR_ISA defined"
@@ -20,29 +24,33 @@ namespace {
 #include "interp/lane_ops.inc"
 }  // namespace
 
-void run_program(const Program& p, float* const* R, int lanes, uint64_t* live,
-                 const Sampler* const* samplers) {
-  const int n = (lanes + kLaneChunk - 1) / kLaneChunk * kLaneChunk;
-  for (const Instr& in : p.code) {
+namespace {
+
+// One instruction over n lanes (kN: n as a constant, 0 when it is not).
+template <int kN>
+inline void run_single(const Program& p, const Instr& in, float* const* R, int n_dyn,
+                       uint64_t* live, const Sampler* const* samplers) {
+  const int n = kN ? kN : n_dyn;
+  {
     float* d = R[in.d];
     const float* a = R[in.a];
     const float* b = R[in.b];
     const float* c = R[in.c];
     switch (in.op) {
-#define FXR_LANE_OP(name, expr)                                 \
-  case Op::name:                                                \
-    for (int base = 0; base < n; base += kLaneChunk) {          \
-      float t[kLaneChunk];                                      \
-      for (int l = 0; l < kLaneChunk; ++l) {                    \
-        const float A = a[base + l];                            \
-        const float B = b[base + l];                            \
-        const float C = c[base + l];                            \
-        (void)B;                                                \
-        (void)C;                                                \
-        t[l] = (expr);                                          \
-      }                                                         \
-      __builtin_memcpy(d + base, t, sizeof t);                  \
-    }                                                           \
+#define FXR_LANE_OP(name, expr)                        \
+  case Op::name:                                       \
+    for (int base = 0; base < n; base += kLaneChunk) { \
+      float t[kLaneChunk];                             \
+      for (int l = 0; l < kLaneChunk; ++l) {           \
+        const float A = a[base + l];                   \
+        const float B = b[base + l];                   \
+        const float C = c[base + l];                   \
+        (void)B;                                       \
+        (void)C;                                       \
+        t[l] = (expr);                                 \
+      }                                                \
+      __builtin_memcpy(d + base, t, sizeof t);         \
+    }                                                  \
     break;
 #include "interp/op_semantics.inc"
 #undef FXR_LANE_OP
@@ -78,6 +86,89 @@ void run_program(const Program& p, float* const* R, int lanes, uint64_t* live,
       case Op::Count:
         break;
     }
+  }
+}
+
+// mul t, a, b; mad t, x, y, t ... (count terms): t = ((a b + x1 y1) + x2 y2) + ..., as the
+// instructions round it.
+template <int kN>
+inline void run_dot(const Instr* c, int count, float* const* R, int n_dyn) {
+  const int n = kN ? kN : n_dyn;
+  const float* x[4];
+  const float* y[4];
+  for (int k = 0; k < count; ++k) x[k] = R[c[k].a], y[k] = R[c[k].b];
+  float* d = R[c[0].d];
+  for (int base = 0; base < n; base += kLaneChunk) {
+    float t[kLaneChunk];
+    for (int l = 0; l < kLaneChunk; ++l) t[l] = x[0][base + l] * y[0][base + l];
+    for (int k = 1; k < count; ++k)
+      for (int l = 0; l < kLaneChunk; ++l) t[l] = x[k][base + l] * y[k][base + l] + t[l];
+    __builtin_memcpy(d + base, t, sizeof t);
+  }
+}
+
+// A 3-term dot into t, nrmrsq s, t, three muls o_k = x_k * s: every register written gets its
+// final value (stored in instruction order, so a later write to the same register wins).
+template <int kN>
+inline void run_norm3(const Instr* c, float* const* R, int n_dyn) {
+  const int n = kN ? kN : n_dyn;
+  const float* x[3];
+  const float* y[3];
+  for (int k = 0; k < 3; ++k) x[k] = R[c[k].a], y[k] = R[c[k].b];
+  const uint16_t s_reg = c[3].d;
+  const float* m[3];
+  for (int k = 0; k < 3; ++k) m[k] = R[c[4 + k].b == s_reg ? c[4 + k].a : c[4 + k].b];
+  float* dt = R[c[0].d];
+  float* ds = R[s_reg];
+  float* o[3] = {R[c[4].d], R[c[5].d], R[c[6].d]};
+  for (int base = 0; base < n; base += kLaneChunk) {
+    float t[kLaneChunk], r[kLaneChunk], o0[kLaneChunk], o1[kLaneChunk], o2[kLaneChunk];
+    for (int l = 0; l < kLaneChunk; ++l) t[l] = x[0][base + l] * y[0][base + l];
+    for (int l = 0; l < kLaneChunk; ++l) t[l] = x[1][base + l] * y[1][base + l] + t[l];
+    for (int l = 0; l < kLaneChunk; ++l) t[l] = x[2][base + l] * y[2][base + l] + t[l];
+    for (int l = 0; l < kLaneChunk; ++l) r[l] = lane_nrmrsq(t[l]);
+    for (int l = 0; l < kLaneChunk; ++l) {
+      o0[l] = m[0][base + l] * r[l];
+      o1[l] = m[1][base + l] * r[l];
+      o2[l] = m[2][base + l] * r[l];
+    }
+    __builtin_memcpy(dt + base, t, sizeof t);
+    __builtin_memcpy(ds + base, r, sizeof r);
+    __builtin_memcpy(o[0] + base, o0, sizeof o0);
+    __builtin_memcpy(o[1] + base, o1, sizeof o1);
+    __builtin_memcpy(o[2] + base, o2, sizeof o2);
+  }
+}
+
+template <int kN>
+void run_steps(const Program& p, const Step* steps, size_t num_steps, float* const* R, int n,
+               uint64_t* live, const Sampler* const* samplers) {
+  const Instr* code = p.code.data();
+  for (size_t i = 0; i < num_steps; ++i) {
+    const Step& s = steps[i];
+    switch (s.kind) {
+      case StepKind::Single:
+        run_single<kN>(p, code[s.first], R, n, live, samplers);
+        break;
+      case StepKind::Dot:
+        run_dot<kN>(code + s.first, s.count, R, n);
+        break;
+      case StepKind::Norm3:
+        run_norm3<kN>(code + s.first, R, n);
+        break;
+    }
+  }
+}
+
+}  // namespace
+
+void run_program(const Program& p, const Step* steps, size_t num_steps, float* const* R, int lanes,
+                 uint64_t* live, const Sampler* const* samplers) {
+  const int n = (lanes + kLaneChunk - 1) / kLaneChunk * kLaneChunk;
+  if (n == kMaxLanes) {
+    run_steps<kMaxLanes>(p, steps, num_steps, R, n, live, samplers);
+  } else {
+    run_steps<0>(p, steps, num_steps, R, n, live, samplers);
   }
 }
 
