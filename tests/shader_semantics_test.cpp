@@ -616,3 +616,69 @@ float4 main() : sv_target
 )",
                   1);
 }
+
+TEST(ShaderSemantics, OverloadsRankConversionsWorstKindFirst) {
+  // fxc compares the overloads' conversions kind by kind, the worst first: one dropped
+  // component loses to three widened scalars; a float widened to float2 beats float to
+  // half; a vector and a matrix of as many components tie (ambiguous), and so does an int
+  // literal between int and uint.
+  expect_all_pass("overload-rank", R"(
+[pixel shader]
+float f(float3 a, float3 b, float3 c, float3 d) { return 1.0; }
+float f(float a, float b, float c, float d) { return 2.0; }
+float g(half x) { return 10.0; }
+float g(float2 x) { return 20.0; }
+
+float4 main() : sv_target
+{
+    float x = 10.0;
+    float3 y = 20.0;
+    return float4(f(x, x, x, y), g(x), 0, 0);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (1, 20, 0, 0)
+
+[pixel shader fail]
+float4 func(float2x2 x) { return 2.0; }
+float4 func(float4 x) { return 1.0; }
+
+float4 main() : sv_target
+{
+    return func(float4(0, 0, 0, 0));
+}
+
+[pixel shader fail]
+float func(int arg) { return 1.0; }
+float func(uint arg) { return 2.0; }
+
+float4 main() : sv_target
+{
+    return func(3);
+}
+)",
+                  4);
+}
+
+TEST(ShaderSemantics, UserFunctionsOverloadAnIntrinsic) {
+  // A user max(float2, float3) takes max(0.1, 0.2); max(float2, float2), which it cannot
+  // take, is the intrinsic.
+  expect_all_pass("intrinsic-override", R"(
+[pixel shader]
+float2 max(float2 a, float3 b)
+{
+    return a + b.xy;
+}
+
+float4 main() : sv_target
+{
+    return float4(max(0.1, 0.2), max(float2(0.1, 0.2), float2(0.3, 0.4)));
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (0.3, 0.3, 0.3, 0.4)
+)",
+                  2);
+}

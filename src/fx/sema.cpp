@@ -5,6 +5,7 @@
 #include "fx/sema.h"
 
 #include <algorithm>
+#include <array>
 #include <iterator>
 
 #include "fx/sema_impl.h"
@@ -514,26 +515,57 @@ void Checker::stmt(Stmt* s) {
 
 // ---- user function calls -------------------------------------------------------------------
 namespace {
-// The cost of passing `from` as `to` (smaller is better); -1 when impossible.
-int conversion_cost(const Type& from, const Type& to) {
+// fxc ranks an overload by the conversions its arguments need, counted per kind and compared
+// worst kind first (function-overload.shader_test): dropping components, then changing the
+// class of the scalars (int, bool, float; and aggregates converted element-wise), narrowing
+// the float type (float to half), widening it (half to float), changing the sign (int to
+// uint), and last widening a scalar to more components. The amount of narrowing or widening
+// does not matter; a vector and a matrix with as many components are one shape.
+enum ConversionKind { kDrop, kClass, kTypeNarrow, kTypeWiden, kSign, kWiden, kConversionKinds };
+using ConversionCounts = std::array<int, kConversionKinds>;
+
+int float_rank(ScalarKind k) {
+  return k == ScalarKind::Half ? 0 : k == ScalarKind::Float ? 1 : 2;
+}
+
+// Adds the conversions of passing `from` as `to` to *counts; false when impossible. An
+// integer literal is as much int as uint (fxc: func(3) is ambiguous between the two).
+bool add_conversion(const Type& from, const Type& to, bool int_literal, ConversionCounts* counts) {
   bool trunc;
-  if (from.is_error()) return 0;
-  if (!convertible(from, to, &trunc)) return -1;
-  if (from.same_as(to)) return from.is_numeric() && from.scalar != to.scalar ? 1 : 0;
-  // Dropping components costs more when the kind changes too (fxc: func(int2(1, 1)) calls
-  // func(int), not func(uint), function-overload.shader_test).
-  if (trunc) return from.is_numeric() && to.is_numeric() && from.scalar != to.scalar ? 5 : 4;
-  if (from.is_numeric() && from.components() == 1) return 2;
-  return 3;
+  if (from.is_error()) return true;
+  if (!convertible(from, to, &trunc)) return false;
+  if (from.same_as(to) && !from.is_numeric()) return true;
+  if (!from.is_numeric() || !to.is_numeric()) {
+    ++(*counts)[kClass];
+    return true;
+  }
+  if (trunc)
+    ++(*counts)[kDrop];
+  else if (from.components() < to.components())
+    ++(*counts)[kWiden];
+  ScalarKind a = from.scalar, b = to.scalar;
+  if (a == b) return true;
+  auto is_float = [](ScalarKind k) {
+    return k == ScalarKind::Half || k == ScalarKind::Float || k == ScalarKind::Double;
+  };
+  auto is_integer = [](ScalarKind k) { return k == ScalarKind::Int || k == ScalarKind::Uint; };
+  if (is_float(a) && is_float(b))
+    ++(*counts)[float_rank(a) < float_rank(b) ? kTypeWiden : kTypeNarrow];
+  else if (is_integer(a) && is_integer(b)) {
+    if (!(int_literal && a == ScalarKind::Int)) ++(*counts)[kSign];
+  } else {
+    ++(*counts)[kClass];
+  }
+  return true;
 }
 }  // namespace
 
-Type Checker::call_user(CallExpr* c) {
+Type Checker::call_user(CallExpr* c, bool* no_match) {
   std::vector<Type> args;
   for (Expr* a : c->args) args.push_back(expr(a));
   const auto& set = functions_[c->name];
   FunctionDecl* best = nullptr;
-  int best_cost = 1 << 30;
+  ConversionCounts best_counts{};
   bool ambiguous = false, count_ok = false;
   for (FunctionDecl* f : set) {
     size_t required = 0;
@@ -541,30 +573,37 @@ Type Checker::call_user(CallExpr* c) {
       if (!p->default_arg) ++required;
     if (args.size() > f->params.size() || args.size() < required) continue;
     count_ok = true;
-    int cost = 0;
-    for (size_t i = 0; i < args.size() && cost >= 0; ++i) {
-      int k = conversion_cost(args[i], f->params[i]->type);
-      if (k < 0) cost = -1;
-      else cost += k;
+    ConversionCounts counts{};
+    bool ok = true;
+    for (size_t i = 0; i < args.size() && ok; ++i) {
+      const Expr* a = c->args[i];
+      bool int_literal = a->kind == ExprKind::Literal &&
+                         static_cast<const LiteralExpr*>(a)->lit_type.kind == Type::Kind::Scalar &&
+                         static_cast<const LiteralExpr*>(a)->lit_type.scalar == ScalarKind::Int;
+      ok = add_conversion(args[i], f->params[i]->type, int_literal, &counts);
       // out parameters also convert back to the argument
-      if (k >= 0 && (f->params[i]->storage & kOut)) {
+      if (ok && (f->params[i]->storage & kOut)) {
         bool trunc;
-        if (!args[i].is_error() && !convertible(f->params[i]->type, args[i], &trunc)) cost = -1;
+        if (!args[i].is_error() && !convertible(f->params[i]->type, args[i], &trunc)) ok = false;
       }
     }
-    if (cost < 0) continue;
-    if (cost < best_cost) {
+    if (!ok) continue;
+    if (!best || counts < best_counts) {
       best = f;
-      best_cost = cost;
+      best_counts = counts;
       ambiguous = false;
-    } else if (cost == best_cost && best && !same_signature(best, f)) {
+    } else if (counts == best_counts && !same_signature(best, f)) {
       ambiguous = true;
-    } else if (cost == best_cost && best && !best->body && f->body) {
+    } else if (counts == best_counts && !best->body && f->body) {
       best = f;  // a prototype and its definition
     }
   }
   for (const Type& t : args)
     if (t.is_error()) return best ? best->return_type : Type::error();
+  if (!best && no_match) {
+    *no_match = true;
+    return Type::error();
+  }
   if (!best) {
     std::string list;
     for (const Type& t : args) list += (list.empty() ? "" : ", ") + t.str();

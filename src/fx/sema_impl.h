@@ -69,7 +69,9 @@ class Checker {
   void declare_local(VarDecl* v);
   void stmt(Stmt* s);
   void condition(Expr* e, const char* what);
-  Type call_user(CallExpr* c);
+  // A call of user functions. With `no_match`, a call that no overload takes reports nothing
+  // and sets *no_match (an intrinsic of the same name may take it).
+  Type call_user(CallExpr* c, bool* no_match = nullptr);
   VarDecl* lookup(const std::string& name);
   void fold_variable(VarDecl* v);
 

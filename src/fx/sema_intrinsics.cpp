@@ -106,8 +106,18 @@ Type Checker::call(CallExpr* c) {
       diag().error("E3005", c->args[0]->loc, "ConstructGSWithSO needs a geometry shader, not '" + args[0].str() + "'");
     return Type::object_of(ObjectKind::GeometryShader);
   }
-  if (functions_.count(c->name)) return call_user(c);
   int id = find_intrinsic(c->name);
+  if (functions_.count(c->name)) {
+    bool no_match = false;
+    Type t = call_user(c, id >= 0 ? &no_match : nullptr);
+    if (!no_match) return t;
+    // fxc: user functions named like an intrinsic overload it; arguments that none of them
+    // takes go to the intrinsic (intrinsic-override.shader_test).
+    c->intrinsic = id;
+    std::vector<Type> args;
+    for (Expr* a : c->args) args.push_back(a->type);
+    return intrinsic_type(c, id, args);
+  }
   if (id < 0) {
     for (Expr* a : c->args) expr(a);
     if (strict_state_value_ || (!in_state_value_ && !quiet_unresolved_))
