@@ -140,6 +140,46 @@ probe (0, 0) rgba (1, 0, 1, 0)
   EXPECT_EQ(r.count(BlockStatus::Passed), 3) << failures(r);
 }
 
+TEST(ShaderTestRunner, RegisterReservationsAreCheckedAsFxcDoes) {
+  // At shader model 1-3 two variables read from overlapping reserved c registers are an
+  // error (reserved but unread overlaps are not); register(banana) is no register;
+  // register(c) is c0 and trailing letters after the number are ignored; a sampler needs
+  // an s or t register.
+  const char* text = R"(
+[pixel shader fail]
+float a : register(c0);
+float b : register(c0);
+float4 main() : sv_target { return a + b; }
+
+[pixel shader]
+float4 a[2] : register(c3);
+float4 b : register(c4);
+float4 main() : sv_target { return a[0] + b; }
+
+[pixel shader fail]
+float a : register(banana);
+float4 main() : sv_target { return a; }
+
+[pixel shader fail]
+sampler s : register(banana);
+float4 main() : sv_target { return tex2D(s, float2(0, 0)); }
+
+[pixel shader]
+float a : register(c);
+float b : register(c1manymanyletters);
+float4 main() : sv_target { return float4(a, b, 0, 0); }
+
+[test]
+uniform 0 float4 1.0 0.0 0.0 0.0
+uniform 4 float4 2.0 0.0 0.0 0.0
+draw quad
+probe (0, 0) rgba (1.0, 2.0, 0.0, 0.0)
+)";
+  ShaderTestResult r = run_shader_test_text("reservations.shader_test", text, ShaderTestOptions{});
+  ASSERT_EQ(r.blocks.size(), 6u) << failures(r);
+  EXPECT_EQ(r.count(BlockStatus::Passed), 6) << failures(r);
+}
+
 // ---- the corpus ---------------------------------------------------------------------------------
 TEST(ShaderTestCorpus, PassCountAndKnownFailures) {
   namespace fs = std::filesystem;

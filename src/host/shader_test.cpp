@@ -54,6 +54,8 @@ std::string first_error(const fx::Diagnostics& d) {
   return "error";
 }
 
+std::string reservation_error(const CompiledShader& c, ShaderStage stage);
+
 std::unique_ptr<CompiledShader> compile_shader(const std::string& name, const std::string& source,
                                                int first_line, ShaderStage stage, double sm) {
   auto c = std::make_unique<CompiledShader>();
@@ -86,6 +88,8 @@ std::unique_ptr<CompiledShader> compile_shader(const std::string& name, const st
   }
   c->ok = !diags.has_errors();
   if (!c->ok) c->error = first_error(diags);
+  if (c->ok) c->error = reservation_error(*c, stage);
+  c->ok = c->error.empty();
   return c;
 }
 
@@ -229,6 +233,55 @@ int reservation(const fx::VarDecl* v, ShaderStage stage, char letter) {
     i = r.size();
   }
   return n >= 0 ? n : -1;  // trailing letters are accepted (c1manymanyletters is c1)
+}
+
+// fxc's shader model 1-3 checks of register() reservations (register-reservations-numeric
+// .shader_test): a reservation is a letter and a number (none is 0, trailing letters are
+// ignored, the number may be bracketed), a sampler or texture takes s or t, and two variables whose
+// c reservations overlap over the registers they use are an error. "" when all is well.
+std::string reservation_error(const CompiledShader& c, ShaderStage stage) {
+  struct Used {
+    const fx::VarDecl* v;
+    int start, end;
+  };
+  std::vector<Used> used;
+  auto add_used = [&](const fx::VarDecl* v) {
+    int start = reservation(v, stage, 'c');
+    if (start < 0) return;
+    std::vector<Slot> slots;
+    layout(v->type, &slots, 0);
+    int end = start;
+    for (const fx::UniformRead& u : c.ls.uniforms)
+      if (u.var == v && u.component < int(slots.size()))
+        end = std::max(end, start + slots[size_t(u.component)].reg + 1);
+    if (end > start) used.push_back({v, start, end});
+  };
+  for (const fx::VarDecl* g : c.ast->globals) {
+    if (g->register_binding.empty()) continue;
+    std::string r;
+    for (char ch : g->register_binding.substr(g->register_binding.rfind(',') + 1))
+      if (!std::isspace(static_cast<unsigned char>(ch)))
+        r += char(std::tolower(static_cast<unsigned char>(ch)));
+    auto at = [&](const std::string& what) {
+      return "line " + std::to_string(g->loc.line) + ": E5011: '" + g->name + "': " + what;
+    };
+    if (r.empty() || !std::isalpha(static_cast<unsigned char>(r[0])) ||
+        (r.size() > 1 && !std::isdigit(static_cast<unsigned char>(r[1])) && r[1] != '['))
+      return at("register(" + g->register_binding + ") is not a register");
+    const fx::Type leaf = g->type.leaf();
+    bool sampling = leaf.kind == fx::Type::Kind::Object && leaf.object >= fx::ObjectKind::Texture &&
+                    leaf.object <= fx::ObjectKind::SamplerCube;
+    if (sampling && r[0] != 's' && r[0] != 't')
+      return at("a sampler or texture needs an s or t register");
+    if (!(g->storage & fx::kStatic) && g->type.total_components() > 0) add_used(g);
+  }
+  for (size_t i = 0; i < used.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (used[i].start < used[j].end && used[j].start < used[i].end)
+        return "line " + std::to_string(used[i].v->loc.line) + ": E5011: '" + used[i].v->name +
+               "' and '" + used[j].v->name + "' are both read from the reserved registers c" +
+               std::to_string(std::max(used[i].start, used[j].start));
+  return {};
 }
 
 ConstantMap allocate_constants(const CompiledShader& c, ShaderStage stage) {
