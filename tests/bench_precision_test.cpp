@@ -12,6 +12,7 @@
 #include <iterator>
 #include <string>
 
+#include "cli_support.h"
 #include "scene/image_io.h"
 
 namespace fs = std::filesystem;
@@ -118,4 +119,20 @@ TEST(BenchError, ImageErrorGivesLevelsPerChannelAndDifferingPixels) {
   std::ifstream in2(log);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in2)), {}), "");
   fs::remove_all(dir);
+}
+
+TEST(BenchError, BenchRejectsUnknownPrecisionAndDepthFormat) {
+  const std::string peers = " --peers " + kPeers + " --size 64x64 --frames 1 --warmup 0";
+  fxr_cli_test::CommandResult r =
+      fxr_cli_test::run_fxr("bench --scene fill --precision half" + peers);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("error E6004: bad --precision 'half' (exact, fast or double)"),
+            std::string::npos)
+      << r.output;
+  r = fxr_cli_test::run_fxr("bench --scene fill --depth-format d16" + peers);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("bad --depth-format 'd16'"), std::string::npos) << r.output;
+  r = fxr_cli_test::run_fxr("bench --scene fill --precision fast --depth-format d32f" + peers);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(" precision=fast depth=d32f mpix_s="), std::string::npos) << r.output;
 }

@@ -48,7 +48,7 @@ struct BenchOptions {
   std::string peers_dir;
   std::string mesh;
   std::string output;
-  std::string precision = "exact";  // exact | fast | double
+  std::string precision = "exact";     // exact | fast | double
   std::string depth_format = "d24s8";  // d24s8 | d32f
 };
 

@@ -36,8 +36,9 @@ int main(int argc, char** argv) {
   b->add_option("--peers", bench.peers_dir, "the peers folder (for meshes and effects)");
   b->add_option("--mesh", bench.mesh, "mesh to draw instead of the scene's");
   b->add_option("-o,--output", bench.output, "also write the last frame");
-  b->add_option("--precision", bench.precision,
-                "exact, fast (approximate pow/exp2/log2/rsqrt) or double (the double-precision reference)")
+  b->add_option(
+       "--precision", bench.precision,
+       "exact, fast (approximate pow/exp2/log2/rsqrt) or double (the double-precision reference)")
       ->default_val("exact");
   b->add_option("--depth-format", bench.depth_format, "d24s8 or d32f")->default_val("d24s8");
 
