@@ -62,6 +62,7 @@ file(GLOB FXR_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
 file(GLOB FXR_HOST_SOURCES CONFIGURE_DEPENDS src/host/*.cpp)
 file(GLOB FXR_API_SOURCES CONFIGURE_DEPENDS src/api/*.cpp)
 file(GLOB FXR_TEXTURE_SOURCES CONFIGURE_DEPENDS src/texture/*.cpp)
+file(GLOB FXR_TRACE_SOURCES CONFIGURE_DEPENDS src/trace/*.cpp)
 # Files named *_isa.cpp hold width-agnostic SIMD kernels; they are compiled once per target ISA
 # (each into its own namespace) and chosen at run time. They are excluded from the plain build.
 list(FILTER FXR_INTERP_SOURCES EXCLUDE REGEX "_isa\\.cpp$")
@@ -70,7 +71,7 @@ file(GLOB FXR_ISA_SOURCES CONFIGURE_DEPENDS src/interp/*_isa.cpp src/raster/*_is
 
 add_library(fxr STATIC ${FXR_FX_SOURCES} ${FXR_INTERP_SOURCES} ${FXR_RASTER_SOURCES}
                        ${FXR_SCENE_SOURCES} ${FXR_HOST_SOURCES} ${FXR_API_SOURCES}
-                       ${FXR_TEXTURE_SOURCES})
+                       ${FXR_TEXTURE_SOURCES} ${FXR_TRACE_SOURCES})
 add_library(fxr::fxr ALIAS fxr)
 target_include_directories(fxr PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:include>

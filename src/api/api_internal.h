@@ -22,6 +22,7 @@ struct Mesh::Impl {
 struct Renderer::Impl {
   host::RenderSettings settings;
   std::unique_ptr<host::Renderer> renderer;
+  std::unique_ptr<host::FrameTrace> trace;  // the trace begun on it (api_trace.cpp), if any
 };
 
 namespace api_detail {

@@ -50,7 +50,7 @@ LoadOptions load_options(const std::vector<std::string>& defines, const std::vec
 
 void print(const Status& s) { std::fputs(s.text.c_str(), stderr); }
 
-void add_scene_options(CLI::App* app, SceneOptions* o) {
+void add_scene_options(CLI::App* app, SceneOptions* o, bool pixel_at) {
   app->add_option("effect", o->effect, "the .fx file")->required();
   app->add_option("--mesh", o->mesh, "a glTF mesh (.glb or .gltf)");
   app->add_option("--primitive", o->primitive, "sphere, torus, box, cylinder, plane, quad, teapot");
@@ -61,7 +61,7 @@ void add_scene_options(CLI::App* app, SceneOptions* o) {
   app->add_option("--simd", o->simd, "scalar, generic, sse4, avx2, avx512 (default: widest)");
   app->add_option("--pixel-center", o->pixel_center, "d3d9 (integer centres) or d3d10")->default_val("d3d9");
   app->add_option("--eye", o->eye, "camera position x,y,z (default: the technique's Eye annotation, else 0,0,-3)");
-  app->add_option("--at", o->at, "camera target x,y,z (default: the technique's At annotation, else the origin)");
+  app->add_option(pixel_at ? "--target" : "--at", o->at, "camera target x,y,z (default: the technique's At annotation, else the origin)");
   app->add_option("-D", o->defines, "preprocessor macro NAME[=VALUE]");
   app->add_option("-I", o->include_paths, "include path");
   app->add_option("--texture", o->textures,
@@ -203,8 +203,7 @@ class Progress {
 
 }  // namespace
 
-int run_render(const RenderOptions& o) {
-  const SceneOptions& s = o.scene;
+int prepare_scene(const SceneOptions& s, bool float_target, PreparedScene* out) {
   fxr::RenderOptions ro;
   if (!parse_size(s.size, &ro.width, &ro.height)) {
     std::fprintf(stderr, "fxr: error E6004: bad --size '%s' (expected WxH, e.g. 512x512)\n", s.size.c_str());
@@ -222,22 +221,6 @@ int run_render(const RenderOptions& o) {
     std::fprintf(stderr, "fxr: error E6004: give --mesh or --primitive, not both\n");
     return 2;
   }
-  const bool exr = has_extension(o.output, ".exr");
-  const int bits = o.bits ? o.bits : exr ? 32 : 8;
-  if (exr ? (bits != 16 && bits != 32) : (bits != 8 && bits != 16)) {
-    std::fprintf(stderr, "fxr: error E6004: bad --bits %d for '%s' (PNG: 8 or 16, EXR: 16 or 32)\n", bits,
-                 o.output.c_str());
-    return 2;
-  }
-  int first_frame = 0, last_frame = 0;
-  if (!o.frames.empty() && !parse_frames(o.frames, &first_frame, &last_frame)) {
-    std::fprintf(stderr, "fxr: error E6004: bad --frames '%s' (expected A-B or N, 0 <= A <= B)\n", o.frames.c_str());
-    return 2;
-  }
-  if (!(o.fps > 0.0f) || !std::isfinite(o.fps)) {
-    std::fprintf(stderr, "fxr: error E6004: bad --fps %g (a positive number)\n", double(o.fps));
-    return 2;
-  }
   std::vector<Light> lights;
   for (const std::string& arg : s.lights) {
     Light l;
@@ -251,8 +234,7 @@ int run_render(const RenderOptions& o) {
   ro.threads = s.threads;
   ro.tile_size = s.tile_size;
   ro.d3d10_pixel_centers = s.pixel_center == "d3d10";
-  // Beyond 8 bits the image is rendered into a float target, so the extra bits hold data.
-  ro.float_target = bits > 8;
+  ro.float_target = float_target;
   auto renderer = Renderer::create(ro);
   if (!renderer) {
     print(renderer.status());
@@ -369,18 +351,54 @@ int run_render(const RenderOptions& o) {
     return 2;
   }
   set_lights(renderer.value(), lights);
+  out->renderer.emplace(std::move(renderer.value()));
+  out->effect.emplace(std::move(effect.value()));
+  out->meshes = std::move(meshes);
+  out->camera = cam.value();
+  out->technique = s.technique;
+  return 0;
+}
+
+bool draw_scene(PreparedScene& p) {
+  p.renderer->clear();
+  for (const Mesh& m : p.meshes) {
+    Status st = p.renderer->draw(*p.effect, p.technique, m, m.world, p.camera);
+    if (!st.text.empty()) print(st);
+    if (!st) return false;
+  }
+  return true;
+}
+
+int run_render(const RenderOptions& o) {
+  const SceneOptions& s = o.scene;
+  const bool exr = has_extension(o.output, ".exr");
+  const int bits = o.bits ? o.bits : exr ? 32 : 8;
+  if (exr ? (bits != 16 && bits != 32) : (bits != 8 && bits != 16)) {
+    std::fprintf(stderr, "fxr: error E6004: bad --bits %d for '%s' (PNG: 8 or 16, EXR: 16 or 32)\n", bits,
+                 o.output.c_str());
+    return 2;
+  }
+  int first_frame = 0, last_frame = 0;
+  if (!o.frames.empty() && !parse_frames(o.frames, &first_frame, &last_frame)) {
+    std::fprintf(stderr, "fxr: error E6004: bad --frames '%s' (expected A-B or N, 0 <= A <= B)\n", o.frames.c_str());
+    return 2;
+  }
+  if (!(o.fps > 0.0f) || !std::isfinite(o.fps)) {
+    std::fprintf(stderr, "fxr: error E6004: bad --fps %g (a positive number)\n", double(o.fps));
+    return 2;
+  }
+  PreparedScene scene;
+  // Beyond 8 bits the image is rendered into a float target, so the extra bits hold data.
+  if (int rc = prepare_scene(s, bits > 8, &scene)) return rc;
+  Renderer& renderer = *scene.renderer;
+
   const bool several = last_frame > first_frame;
   Progress progress(last_frame - first_frame + 1);
   for (int frame = first_frame; frame <= last_frame; ++frame) {
-    set_frame_time(renderer.value(), FrameTime{float(frame) / o.fps, 1.0f / o.fps, frame});
-    renderer->clear();
-    for (const Mesh& m : meshes) {
-      Status st = renderer->draw(effect.value(), s.technique, m, m.world, cam.value());
-      if (!st.text.empty()) print(st);
-      if (!st) return 1;
-    }
-    Status w = write_color_image(renderer.value(), frame_path(o.output, frame, several), bits, o.alpha);
-    if (w && !o.depth.empty()) w = write_depth_image(renderer.value(), frame_path(o.depth, frame, several));
+    set_frame_time(renderer, FrameTime{float(frame) / o.fps, 1.0f / o.fps, frame});
+    if (!draw_scene(scene)) return 1;
+    Status w = write_color_image(renderer, frame_path(o.output, frame, several), bits, o.alpha);
+    if (w && !o.depth.empty()) w = write_depth_image(renderer, frame_path(o.depth, frame, several));
     if (!w) {
       print(w);
       return 1;

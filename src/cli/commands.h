@@ -82,7 +82,47 @@ struct CompareCommandOptions {
   std::string diff;
 };
 
-void add_scene_options(CLI::App* app, SceneOptions* o);
+struct PixelOptions {
+  SceneOptions scene;
+  std::string at;  // "X,Y"
+  bool json = false;
+};
+
+struct StagesOptions {
+  SceneOptions scene;
+  std::string output;  // folder
+};
+
+struct TraceVertexOptions {
+  SceneOptions scene;
+  uint32_t vertex = 0;
+  bool json = false;
+};
+
+struct DebugOptions {
+  SceneOptions scene;
+  std::string at;                  // a pixel "X,Y"
+  std::optional<uint32_t> vertex;  // or a vertex
+  bool json = false;
+};
+
+// With pixel_at, --at is left to the command (a pixel) and the camera target is --target.
+void add_scene_options(CLI::App* app, SceneOptions* o, bool pixel_at = false);
+bool parse_point(const std::string& s, int* x, int* y);  // "X,Y"
+
+// A scene ready to draw, as `fxr render` sets it up from SceneOptions: renderer, effect (with
+// --texture and --set applied), meshes, camera and lights.
+struct PreparedScene {
+  std::optional<Renderer> renderer;
+  std::optional<Effect> effect;
+  std::vector<Mesh> meshes;
+  Camera camera;
+  std::string technique;
+};
+// Checks the options and builds the scene; 0, or the exit code after printing the error.
+int prepare_scene(const SceneOptions& s, bool float_target, PreparedScene* out);
+// Clears the target and draws every mesh (printing diagnostics); false on an error.
+bool draw_scene(PreparedScene& scene);
 void init_process();  // float environment of the main thread
 bool parse_size(const std::string& s, int* w, int* h);
 bool parse_simd(const std::string& s, Simd* out);  // "" = the widest
@@ -96,5 +136,9 @@ int run_info(const InfoOptions& o);
 int run_normalmap(const NormalmapOptions& o);
 int run_shader_test(const ShaderTestOptions& o);
 int run_compare(const CompareCommandOptions& o);
+int run_pixel(const PixelOptions& o);
+int run_stages(const StagesOptions& o);
+int run_trace_vertex(const TraceVertexOptions& o);
+int run_debug(const DebugOptions& o);
 
 }  // namespace fxr::cli

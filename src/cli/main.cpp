@@ -79,6 +79,30 @@ int main(int argc, char** argv) {
   cmp->add_option("--hard-fail", compare.hard_fail, "any channel differing by more than this fails the comparison");
   cmp->add_option("--diff", compare.diff, "write |A - B| to this image");
 
+  fxr::cli::PixelOptions pixel;
+  CLI::App* px = app.add_subcommand("pixel", "the history of one pixel: every fragment, its values and its fate");
+  fxr::cli::add_scene_options(px, &pixel.scene, true);
+  px->add_option("--at", pixel.at, "the pixel X,Y (0,0 is the top left)")->required();
+  px->add_flag("--json", pixel.json, "JSON instead of text");
+
+  fxr::cli::StagesOptions stages;
+  CLI::App* sg = app.add_subcommand("stages", "one image per pipeline stage of one frame, and an index.html");
+  fxr::cli::add_scene_options(sg, &stages.scene);
+  sg->add_option("-o,--output", stages.output, "the folder for the images and index.html")->required();
+
+  fxr::cli::TraceVertexOptions trace_vertex;
+  CLI::App* tv = app.add_subcommand("trace-vertex", "one vertex: shader inputs and outputs, clip tests, NDC, snapped screen position");
+  fxr::cli::add_scene_options(tv, &trace_vertex.scene);
+  tv->add_option("--vertex", trace_vertex.vertex, "the vertex (index into the mesh's vertices)")->required();
+  tv->add_flag("--json", trace_vertex.json, "JSON instead of text");
+
+  fxr::cli::DebugOptions debug;
+  CLI::App* dbg = app.add_subcommand("debug", "step through the pixel shader at a pixel, or the vertex shader of a vertex");
+  fxr::cli::add_scene_options(dbg, &debug.scene, true);
+  dbg->add_option("--at", debug.at, "the pixel X,Y");
+  dbg->add_option("--vertex", debug.vertex, "the vertex (index into the mesh's vertices)");
+  dbg->add_flag("--json", debug.json, "JSON instead of text");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,5 +116,9 @@ int main(int argc, char** argv) {
   if (st->parsed()) return fxr::cli::run_shader_test(shader_test);
   if (nm->parsed()) return fxr::cli::run_normalmap(normalmap);
   if (cmp->parsed()) return fxr::cli::run_compare(compare);
+  if (px->parsed()) return fxr::cli::run_pixel(pixel);
+  if (sg->parsed()) return fxr::cli::run_stages(stages);
+  if (tv->parsed()) return fxr::cli::run_trace_vertex(trace_vertex);
+  if (dbg->parsed()) return fxr::cli::run_debug(debug);
   return 2;
 }

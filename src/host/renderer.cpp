@@ -73,6 +73,17 @@ Stream mesh_stream(const scene::Mesh& m, const std::string& semantic) {
   return {};
 }
 
+// Component `component` of vertex v of a stream, with D3D9's default fill (0, 0, 0, 1).
+float fetched_value(const Stream& s, int component, size_t v) {
+  if (s.data && component < s.stride) return s.data[v * size_t(s.stride) + size_t(component)];
+  return component == 3 ? 1.0f : 0.0f;
+}
+
+// "NORMAL0.y": a signature entry's component, as traces name it.
+std::string component_name(const std::string& semantic, int component) {
+  return semantic + "." + "xyzw"[component & 3];
+}
+
 }  // namespace
 
 const fx::LoweredShader* Renderer::compile(const fx::Effect& effect, const fx::CompileExpr* target,
@@ -143,7 +154,8 @@ void Renderer::apply_pass_states(const fx::PassModel& pass, raster::RasterState*
 
 bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, const std::vector<DrawItem>& items,
                     const Camera& camera, fx::Diagnostics& diags, FrameStats* stats) {
-  for (const DrawItem& item : items) {
+  for (size_t item_index = 0; item_index < items.size(); ++item_index) {
+    const DrawItem& item = items[item_index];
     // Per-draw parameter values and semantics.
     std::vector<std::pair<fx::Parameter*, std::vector<float>>> saved;
     for (const auto& [name, value] : item.parameters) {
@@ -172,9 +184,10 @@ bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, con
         semantic_warnings.push_back(w);
     raster::RasterState state;  // device defaults at the start of the technique
     bool ok = true;
-    for (const fx::PassModel& pass : technique.passes) {
+    for (size_t pass_index = 0; pass_index < technique.passes.size(); ++pass_index) {
+      const fx::PassModel& pass = technique.passes[pass_index];
       apply_pass_states(pass, &state);
-      if (!draw_pass(effect, pass, item, state, diags, stats)) {
+      if (!draw_pass(effect, pass, item, state, diags, stats, int(item_index), int(pass_index))) {
         ok = false;
         break;
       }
@@ -212,7 +225,8 @@ const texture::EffectTextures* Renderer::textures_for(const fx::Effect& effect, 
 }
 
 bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
-                         const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats) {
+                         const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats,
+                         int item_index, int pass_index) {
   if (!pass.vertex_shader || !pass.pixel_shader) {
     diags.error("E9005", pass.loc, "pass '" + pass.name +
                                        "' has no vertex or pixel shader; the fixed-function pipeline is not implemented");
@@ -287,9 +301,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       for (size_t i = 0; i < nin; ++i) {
         const InputFetch& f = fetch[i];
         for (int l = 0; l < lanes; ++l) {
-          float v = f.component == 3 ? 1.0f : 0.0f;  // D3D9 default fill (0, 0, 0, 1)
-          if (f.stream.data && f.component < f.stream.stride) v = f.stream.data[(b0 + size_t(l)) * size_t(f.stream.stride) + size_t(f.component)];
-          in[i][l] = v;
+          in[i][l] = fetched_value(f.stream, f.component, b0 + size_t(l));
         }
         for (int l = lanes; l < kBatchLanes; ++l) in[i][l] = 0.0f;
       }
@@ -393,10 +405,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     rd.ps = ps;
     rd.vertex_count = nv;
     rd.vertex_input = [&](size_t input, size_t vertex) {
-      const InputFetch& f = fetch[input];
-      if (f.stream.data && f.component < f.stream.stride)
-        return f.stream.data[vertex * size_t(f.stream.stride) + size_t(f.component)];
-      return f.component == 3 ? 1.0f : 0.0f;
+      return fetched_value(fetch[input].stream, fetch[input].component, vertex);
     };
     rd.position_first = pos_first;
     rd.varying_of_output = varying_of_output;
@@ -407,7 +416,38 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     rd.d3d10_pixel_centers = settings_.d3d10_pixel_centers;
     ds = draw_double_reference(rd);
   } else {
+    TracedDraw traced;
+    if (trace_) {
+      dc.trace = trace_;
+      traced.draw = traced_draws_++;
+      traced.item = item_index;
+      traced.pass = pass_index;
+      traced.pass_name = pass.name;
+      traced.call = &dc;
+      traced.d3d10_pixel_centers = settings_.d3d10_pixel_centers;
+      traced.object_positions = mesh.positions.empty() ? nullptr : &mesh.positions[0].x;
+      traced.vertex_count = nv;
+      traced.indices = &mesh.indices;
+      traced.vertex_input = [&fetch](uint32_t v, size_t i) { return fetched_value(fetch[i].stream, fetch[i].component, v); };
+      traced.vertex_input_names.resize(fetch.size());
+      for (const fx::ShaderSignatureEntry& e : vs->inputs)
+        for (int c = 0; c < e.components; ++c) traced.vertex_input_names[size_t(e.first + c)] = component_name(e.semantic, e.component + c);
+      traced.varying_names.resize(nvary);
+      for (size_t e = 0; e < vs->outputs.size(); ++e)
+        for (int c = 0; c < varying_of_output[e].second; ++c)
+          traced.varying_names[size_t(varying_of_output[e].first + c)] = component_name(vs->outputs[e].semantic, vs->outputs[e].component + c);
+      traced.pixel_input_names.resize(pshader.inputs.size());
+      for (const fx::ShaderSignatureEntry& e : ps->inputs)
+        for (int c = 0; c < e.components; ++c) traced.pixel_input_names[size_t(e.first + c)] = component_name(e.semantic, e.component + c);
+      traced.vertex_shader = vs;
+      traced.pixel_shader = ps;
+      traced.vertex_samplers = vs_table;
+      traced.pixel_samplers = ps_table;
+      traced.sources = &effect.sources();
+      trace_->begin_draw(traced);
+    }
     ds = pipeline_.draw(dc);
+    if (trace_) trace_->end_draw();
   }
   if (stats) {
     stats->raster_ms += ms_since(t2);

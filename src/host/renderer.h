@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fx/effect.h"
+#include "host/frame_trace.h"
 #include "host/semantics.h"
 #include "interp/machine.h"
 #include "raster/pipeline.h"
@@ -97,9 +98,17 @@ class Renderer {
   void set_textures(const fx::Effect& effect, std::shared_ptr<const texture::EffectTextures> textures);
   // Replaces RenderSettings::textures; textures already loaded are dropped when they change.
   void set_texture_overrides(const std::vector<texture::TextureOverride>& overrides);
+  // The trace the next draws report to (null: none, the normal render). Not owned.
+  void set_trace(FrameTrace* trace) {
+    trace_ = trace;
+    traced_draws_ = 0;
+  }
+
 
  private:
   RenderSettings settings_;
+  FrameTrace* trace_ = nullptr;
+  int traced_draws_ = 0;
   raster::Pipeline pipeline_;
   raster::RenderTarget target_;
   raster::DepthStencil depth_;
@@ -117,7 +126,8 @@ class Renderer {
   } textures_;
   const texture::EffectTextures* textures_for(const fx::Effect& effect, fx::Diagnostics& diags);
   bool draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
-                 const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats);
+                 const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats,
+                 int item_index = 0, int pass_index = 0);
 };
 
 }  // namespace fxr::host

@@ -109,6 +109,18 @@ void run_texture(const Program& p, const Instr& in, float* const* R, int lanes,
   s->sample(req);
 }
 
+void Machine::begin_steps(const Program& p, const float* const* inputs) {
+  if (bound_uid_ != p.uid || regs_.size() != p.num_regs) bind(p);
+  for (size_t i = 0; i < p.input_regs.size(); ++i) regs_[p.input_regs[i]] = const_cast<float*>(inputs[i]);
+}
+
+void Machine::step(const Program& p, size_t pc, int lanes, uint64_t* live, const Sampler* const* samplers) {
+  if (pc >= p.code.size()) return;
+  if (lanes > kMaxLanes) lanes = kMaxLanes;
+  const int n = (lanes + kLaneChunk - 1) / kLaneChunk * kLaneChunk;
+  run_instruction_scalar(p, p.code[pc], regs_.data(), n, live, samplers);
+}
+
 void Machine::run(const Program& p, const float* const* inputs, int lanes, uint64_t* live,
                   const Sampler* const* samplers) {
   if (bound_uid_ != p.uid || regs_.size() != p.num_regs) bind(p);

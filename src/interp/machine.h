@@ -32,6 +32,12 @@ class Machine {
   void run(const Program& p, const float* const* inputs, int lanes, uint64_t* live,
            const Sampler* const* samplers = nullptr);
   const float* output(const Program& p, size_t i) const { return regs_[p.output_regs[i]]; }
+  // Single steps (the debugger): begin_steps binds `p` and the inputs as run() does; step(pc)
+  // executes instruction pc alone over `lanes` lanes with the scalar twin's code for it (the
+  // same lane functions, so the same bits as any machine); reg(r) is register r's lanes.
+  void begin_steps(const Program& p, const float* const* inputs);
+  void step(const Program& p, size_t pc, int lanes, uint64_t* live, const Sampler* const* samplers = nullptr);
+  const float* reg(uint16_t r) const { return regs_[r]; }
 
  private:
   void bind(const Program& p);
@@ -56,6 +62,9 @@ FXR_DECLARE_ISA(avx512)
 #undef FXR_DECLARE_ISA
 void run_program_scalar(const Program& p, float* const* regs, int lanes, uint64_t* live,
                         const Sampler* const* samplers);
+// One instruction of the scalar twin over n lanes (a multiple of kLaneChunk).
+void run_instruction_scalar(const Program& p, const Instr& in, float* const* regs, int n, uint64_t* live,
+                            const Sampler* const* samplers);
 // The texture instruction, shared by every interpreter (it is one call over all lanes).
 void run_texture(const Program& p, const Instr& in, float* const* regs, int lanes,
                  const Sampler* const* samplers);

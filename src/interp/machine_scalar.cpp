@@ -11,16 +11,13 @@ namespace scalar_twin {
 #include "interp/lane_ops.inc"
 }  // namespace scalar_twin
 
-void run_program_scalar(const Program& p, float* const* R, int lanes, uint64_t* live,
-                        const Sampler* const* samplers) {
+void run_instruction_scalar(const Program& p, const Instr& in, float* const* R, int n, uint64_t* live,
+                            const Sampler* const* samplers) {
   using namespace scalar_twin;
-  const int n = (lanes + kLaneChunk - 1) / kLaneChunk * kLaneChunk;
-  // Instruction by instruction, lane by lane: no vector loop, no chunking. Derivatives read
-  // neighbouring lanes of their source, which verify() guarantees is not their destination.
-  for (const Instr& in : p.code) {
+  {
     if (in.op == Op::tex) {  // one call over the batch, as in the SIMD machine
       run_texture(p, in, R, n, samplers);
-      continue;
+      return;
     }
     for (int l = 0; l < n; ++l) {
       const float A = R[in.a][l];
@@ -54,6 +51,14 @@ void run_program_scalar(const Program& p, float* const* R, int lanes, uint64_t* 
       }
     }
   }
+}
+
+void run_program_scalar(const Program& p, float* const* R, int lanes, uint64_t* live,
+                        const Sampler* const* samplers) {
+  const int n = (lanes + kLaneChunk - 1) / kLaneChunk * kLaneChunk;
+  // Instruction by instruction, lane by lane: no vector loop, no chunking. Derivatives read
+  // neighbouring lanes of their source, which verify() guarantees is not their destination.
+  for (const Instr& in : p.code) run_instruction_scalar(p, in, R, n, live, samplers);
 }
 
 }  // namespace fxr::interp

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "raster/trace.h"
+
 namespace fxr::raster {
 
 uint32_t triangle_count(Topology topology, uint32_t n) {
@@ -49,6 +51,7 @@ FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_center
   fe.call = &call;
   fe.planes = make_clip_planes(*call.state, call.viewport);
   fe.setup = make_setup_params(*call.state, call.viewport, rect, d3d10_pixel_centers);
+  fe.trace = call.trace;
   return fe;
 }
 
@@ -172,6 +175,28 @@ bool fetch(const DrawCall& call, uint32_t prim, uint32_t* v, int* count) {
   return true;
 }
 
+TriangleFate fate_of(SetupResult r) {
+  return r == SetupResult::Drawn ? TriangleFate::Drawn : r == SetupResult::Culled ? TriangleFate::Culled : TriangleFate::Empty;
+}
+
+// Tells the trace what became of (a piece of) primitive `prim` (trace.h).
+void report(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], uint32_t outcodes, int piece,
+            const float* const pos[3], const uint32_t ref[3], TriangleFate fate, const TriangleSetup* t) {
+  const ShadedVertices& sv = *fe.call->vertices;
+  TriangleEvent e;
+  e.primitive = prim;
+  for (int i = 0; i < 3; ++i) {
+    e.draw_vertex[i] = v[i];
+    e.original[i] = &sv.position[4 * size_t{v[i]}];
+    if (pos) e.position[i] = pos[i], e.ref[i] = ref[i];
+  }
+  e.outcodes = outcodes;
+  e.piece = piece;
+  e.fate = fate;
+  e.setup = fate == TriangleFate::Drawn ? t : nullptr;
+  fe.trace->triangle(e);
+}
+
 // One solid triangle of draw vertices v[0..2]: clip, set up, append.
 void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], TriangleBatch* out) {
   const ShadedVertices& sv = *fe.call->vertices;
@@ -184,11 +209,16 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   if ((oc[0] | oc[1] | oc[2]) == 0) {
     SetupResult r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
     count(r, &out->stats);
+    if (fe.trace) report(fe, prim, v, 0, 0, pos, v, fate_of(r), &t);
     if (r == SetupResult::Drawn) out->triangles.push_back(t);
     return;
   }
   ++out->stats.triangles_clipped;
-  if (oc[0] & oc[1] & oc[2]) return;  // all outside one plane
+  const uint32_t outcodes = oc[0] | oc[1] | oc[2];
+  if (oc[0] & oc[1] & oc[2]) {  // all outside one plane
+    if (fe.trace) report(fe, prim, v, outcodes, 0, nullptr, nullptr, TriangleFate::ClippedAway, nullptr);
+    return;
+  }
   float clip_in[3][kClipStride];
   float polygon[kMaxClipVertices * kClipStride];
   const float* in[3];
@@ -197,12 +227,16 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
     in[i] = clip_in[i];
   }
   int n = clip_triangle(fe.planes, oc[0] | oc[1] | oc[2], in, nv, polygon);
-  if (n < 3) return;
+  if (n < 3) {
+    if (fe.trace) report(fe, prim, v, outcodes, 0, nullptr, nullptr, TriangleFate::ClippedAway, nullptr);
+    return;
+  }
   const uint32_t base = add_clipped(out, polygon, n, nv);
   for (int i = 1; i + 1 < n; ++i) {  // fan from the polygon's first vertex
     const float* tri_pos[3] = {polygon, polygon + i * kClipStride, polygon + (i + 1) * kClipStride};
     uint32_t ref[3] = {base, clipped_ref(base, i), clipped_ref(base, i + 1)};
     SetupResult r = setup_triangle(fe.setup, tri_pos, ref, v[0], prim, &t);
+    if (fe.trace) report(fe, prim, v, outcodes, i - 1, tri_pos, ref, fate_of(r), &t);
     if (r == SetupResult::Drawn) {
       ++out->stats.triangles_drawn;
       out->triangles.push_back(t);
@@ -226,6 +260,7 @@ void process_primitives(const FrontEnd& fe, uint32_t first, uint32_t last, Trian
       ++out->stats.triangles_in;
       if (!finite) {
         ++out->stats.triangles_culled;  // NaN/inf positions: dropped (D3D11 15.4)
+        if (fe.trace) report(fe, prim, v, 0, 0, nullptr, nullptr, TriangleFate::NonFinite, nullptr);
         continue;
       }
       if (fill == FillMode::Solid) {

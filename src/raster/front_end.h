@@ -34,6 +34,7 @@ struct FrontEnd {
   const DrawCall* call = nullptr;
   ClipPlanes planes;
   SetupParams setup;
+  PipelineTrace* trace = nullptr;  // the draw's (trace.h)
 };
 
 FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_centers);

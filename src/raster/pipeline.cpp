@@ -83,6 +83,8 @@ DrawStats Pipeline::draw(const DrawCall& call) {
   ctx.call = &call;
   ctx.om = make_output_merger_plan(call);
   ctx.om.isa = config_.isa;
+  ctx.trace = call.trace;
+  if (call.trace) ctx.om.early_depth = false;  // every covered pixel reaches the trace (trace.h)
   ctx.grid = grid;
   ctx.chunks = chunks.data();
   ctx.num_chunks = num_chunks;

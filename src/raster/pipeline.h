@@ -93,6 +93,8 @@ struct PixelShader {
   std::function<void(PixelBatch& batch, unsigned worker)> run;
 };
 
+class PipelineTrace;  // trace.h
+
 struct DrawCall {
   const RasterState* state = nullptr;
   Viewport viewport;
@@ -103,6 +105,7 @@ struct DrawCall {
   const PixelShader* pixel_shader = nullptr;
   RenderTarget* target = nullptr;
   DepthStencil* depth_stencil = nullptr;  // may be null: depth and stencil tests off
+  PipelineTrace* trace = nullptr;         // null: no tracing (trace.h)
 };
 
 struct PipelineConfig {

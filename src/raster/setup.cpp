@@ -23,16 +23,7 @@ SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect
   return p;
 }
 
-namespace {
-
-struct Snapped {
-  int32_t x, y;
-  float z, w;
-};
-
-// Divide, viewport, snap. False when the result is not finite or outside 16.8 (which the
-// guard band prevents for any input that passed clipping; this is the last line of defence).
-bool snap_vertex(const SetupParams& p, const float* pos, Snapped* s) {
+bool snap_vertex(const SetupParams& p, const float* pos, SnappedVertex* s) {
   float xn = pos[0] / pos[3], yn = pos[1] / pos[3], zn = pos[2] / pos[3];
   float xs = p.vp_x + (xn + 1.0f) * p.half_w;
   float ys = p.vp_y + (1.0f - yn) * p.half_h;
@@ -49,6 +40,10 @@ bool snap_vertex(const SetupParams& p, const float* pos, Snapped* s) {
   s->w = pos[3];
   return true;
 }
+
+namespace {
+
+using Snapped = SnappedVertex;
 
 int32_t ceil_div256(int32_t v) { return (v + (kSubpixelOne - 1)) >> kSubpixelBits; }
 

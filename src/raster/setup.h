@@ -77,6 +77,17 @@ SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect
 
 enum class SetupResult : uint8_t { Drawn, Culled, Empty };
 
+// A vertex after the perspective divide, the viewport and snapping: x, y in 16.8 in the frame
+// described above (D3D10 centres already applied), z the viewport depth, w the clip w.
+struct SnappedVertex {
+  int32_t x, y;
+  float z, w;
+};
+
+// Divide, viewport, snap. False when the result is not finite or outside 16.8 (which the
+// guard band prevents for any input that passed clipping; this is the last line of defence).
+bool snap_vertex(const SetupParams& params, const float* pos, SnappedVertex* out);
+
 // Sets up the triangle with clip-space positions pos[0..2]; ref[] and flat are stored for the
 // varyings. Culled: removed by the cull mode (or zero area). Empty: no pixel can be covered.
 SetupResult setup_triangle(const SetupParams& params, const float* const pos[3],

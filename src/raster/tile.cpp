@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "raster/trace.h"
+
 namespace fxr::raster {
 
 void TileScratch::prepare(const PixelShader& ps) {
@@ -39,6 +41,7 @@ class TileRasterizer {
   void block(int x0, int y0, int x1, int y1, bool full);
   void line(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
+  uint64_t traced_merge(const MergeBatch& m, uint64_t shader_live);
 
   const TileContext& ctx_;
   const PixelShader& ps_;
@@ -134,6 +137,7 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   s_.quad_x[q] = qx;
   s_.quad_y[q] = qy;
   s_.quad_front[q] = t.front;
+  s_.quad_triangle[q] = t_;
   s_.live |= uint64_t{mask} << (4 * q);
   if (++s_.num_quads == kBatchQuads) flush();
 }
@@ -159,9 +163,31 @@ void TileRasterizer::flush() {
   m.zq = ctx_.need_z ? s_.zq : nullptr;
   m.depth_tested = ctx_.om.early_depth && !ctx_.om.depth_write;
   s_.stats.quads_shaded += static_cast<uint64_t>(nq);
-  s_.stats.pixels_written += merge_batch(ctx_.om, m);
+  if (ctx_.trace) {
+    s_.stats.pixels_written += traced_merge(m, b.live);
+  } else {
+    s_.stats.pixels_written += merge_batch(ctx_.om, m);
+  }
   s_.num_quads = 0;
   s_.live = 0;
+}
+
+// The trace's view of the batch, then the traced merge (trace.h).
+uint64_t TileRasterizer::traced_merge(const MergeBatch& m, uint64_t shader_live) {
+  BatchEvent e;
+  e.num_quads = m.num_quads;
+  e.quad_x = m.x;
+  e.quad_y = m.y;
+  e.quad_triangle = s_.quad_triangle;
+  e.covered = s_.live;
+  e.live = shader_live & s_.live;
+  e.inputs = s_.inputs.data();
+  e.num_inputs = ps_.inputs.size();
+  e.color = m.color;
+  e.depth = m.z;
+  e.shader_depth = ps_.writes_depth;
+  ctx_.trace->batch(e);
+  return merge_batch_traced(ctx_.om, m, e, *ctx_.trace);
 }
 
 void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {

@@ -28,6 +28,7 @@ struct TileContext {
   size_t num_chunks = 0;
   bool need_barycentrics = false;  // some input is a perspective-interpolated varying
   bool need_z = false;             // interpolated depth is tested or written
+  PipelineTrace* trace = nullptr;  // the draw's (trace.h)
 };
 
 // Per worker memory, sized once per draw (never per triangle or quad); aligned so that two
@@ -40,6 +41,7 @@ struct alignas(64) TileScratch {
   uint32_t zq[kBatchLanes];   // z as the depth buffer stores it (when need_z)
   int quad_x[kBatchQuads], quad_y[kBatchQuads];
   bool quad_front[kBatchQuads];
+  const TriangleSetup* quad_triangle[kBatchQuads];  // read only by a trace
   int num_quads = 0;
   uint64_t live = 0;
   // The current triangle's inputs: value = (a0 + b1 d1) + b2 d2 (d1 = d2 = 0 for constants).
