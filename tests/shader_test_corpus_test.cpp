@@ -180,6 +180,40 @@ probe (0, 0) rgba (1.0, 2.0, 0.0, 0.0)
   EXPECT_EQ(r.count(BlockStatus::Passed), 6) << failures(r);
 }
 
+TEST(ShaderTestRunner, HalfUniformsNeedBackcompat) {
+  // fxc below shader model 6 rejects a half uniform, unless in backward-compatibility mode
+  // (`options: backcompat`, fxc /Gec); half locals are fine either way.
+  const char* text = R"(
+[pixel shader fail]
+uniform half h;
+float4 main() : sv_target { return 0; }
+
+[pixel shader]
+float4 var;
+float4 main() : sv_target { half4 r = var + 0.5; return r; }
+
+[test]
+uniform 0 float4 1.0 2.0 3.0 4.0
+draw quad
+probe (0, 0) rgba (1.5, 2.5, 3.5, 4.5)
+
+[require]
+options: backcompat
+
+[pixel shader]
+uniform half h;
+float4 main() : sv_target { return h; }
+
+[test]
+uniform 0 float 10.0
+draw quad
+probe (0, 0) rgba (10.0, 10.0, 10.0, 10.0)
+)";
+  ShaderTestResult r = run_shader_test_text("half.shader_test", text, ShaderTestOptions{});
+  ASSERT_EQ(r.blocks.size(), 5u) << failures(r);
+  EXPECT_EQ(r.count(BlockStatus::Passed), 5) << failures(r);
+}
+
 // ---- the corpus ---------------------------------------------------------------------------------
 TEST(ShaderTestCorpus, PassCountAndKnownFailures) {
   namespace fs = std::filesystem;

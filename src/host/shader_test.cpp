@@ -56,8 +56,10 @@ std::string first_error(const fx::Diagnostics& d) {
 
 std::string reservation_error(const CompiledShader& c, ShaderStage stage);
 
+// `backcompat`: fxc's /Gec (`options: backcompat`), which allows half uniforms.
 std::unique_ptr<CompiledShader> compile_shader(const std::string& name, const std::string& source,
-                                               int first_line, ShaderStage stage, double sm) {
+                                               int first_line, ShaderStage stage, double sm,
+                                               bool backcompat) {
   auto c = std::make_unique<CompiledShader>();
   c->sm = std::make_shared<fx::SourceManager>();
   // Padded with newlines so that diagnostics give the .shader_test file's line numbers.
@@ -89,6 +91,13 @@ std::unique_ptr<CompiledShader> compile_shader(const std::string& name, const st
   c->ok = !diags.has_errors();
   if (!c->ok) c->error = first_error(diags);
   if (c->ok) c->error = reservation_error(*c, stage);
+  // fxc below shader model 6 rejects a half uniform unless in backward-compatibility mode
+  // (half.shader_test).
+  for (const fx::VarDecl* g : c->ast->globals)
+    if (c->ok && c->error.empty() && !backcompat && !(g->storage & fx::kStatic) &&
+        g->type.leaf().is_numeric() && g->type.scalar == fx::ScalarKind::Half)
+      c->error = "line " + std::to_string(g->loc.line) + ": E5012: the uniform '" + g->name +
+                 "' is half, which needs shader model 6 (or backcompat)";
   c->ok = c->error.empty();
   return c;
 }
@@ -463,6 +472,7 @@ class Runner {
   // [require]
   double sm_min_ = 0, sm_max_ = 1e9;
   bool row_major_ = false;
+  bool backcompat_ = false;
   std::string require_skip_;  // non-empty: blocks are skipped for this reason
   double sm_ = 2.0;
 
@@ -519,6 +529,7 @@ void Runner::require(const Section& s) {
   sm_min_ = 0;
   sm_max_ = 1e9;
   row_major_ = false;
+  backcompat_ = false;
   require_skip_.clear();
   for (const Line& l : s.body) {
     std::string t = trim(l.text);
@@ -541,6 +552,7 @@ void Runner::require(const Section& s) {
         column |= w == "column-major";
       }
       row_major_ = row && !column;
+      for (const std::string& w : split_ws(r)) backcompat_ |= w == "backcompat";
       continue;
     }
     // Capabilities this runner provides: point sizes and sprites (points are drawn as
@@ -571,7 +583,7 @@ CompiledShader* Runner::compiled(ShaderSource& src, ShaderStage stage) {
       text = "#pragma pack_matrix(row_major)\n" + text;
       --line;
     }
-    src.compiled = compile_shader(name_, text, line, stage, sm_);
+    src.compiled = compile_shader(name_, text, line, stage, sm_, backcompat_);
     src.compiled_sm = sm_;
   }
   return src.compiled.get();
