@@ -152,3 +152,46 @@ float4 main() : sv_target
 )",
                   3);
 }
+
+TEST(ShaderSemanticsArrays, WritesThroughARunTimeIndexSelectWithinTheElement) {
+  // a[i][1] = x and s[i].b.y = x write the selected part of element i only (each element is
+  // the same selection, one element further); nested arrays pass to functions and out
+  // parameters whole.
+  expect_all_pass("dynamic-write", R"(
+[pixel shader]
+uniform float idx;
+struct S { float a; float2 b; };
+
+float4 main() : sv_target
+{
+    float a[3][2] = {1, 2, 3, 4, 5, 6};
+    S s[3] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+    int i = (int)idx;
+    a[i][1] = 10;
+    s[i].b.y = 20;
+    s[i].a += 100;
+    return float4(a[1][1] + a[2][1], s[1].a, s[1].b.y, s[2].b.y);
+}
+
+[test]
+uniform 0 float4 1 0 0 0
+draw quad
+probe (0, 0) rgba (16, 104, 20, 9)
+
+[pixel shader]
+float sum(float m[2][2]) { return m[0][0] + m[1][1]; }
+void set(out float m[2][2]) { m[0][0] = 1; m[0][1] = 2; m[1][0] = 3; m[1][1] = 4; }
+
+float4 main() : sv_target
+{
+    float m[2][2];
+    set(m);
+    return float4(sum(m), m[1][0], 0, 0);
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (5, 3, 0, 0)
+)",
+                  4);
+}

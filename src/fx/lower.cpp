@@ -356,6 +356,10 @@ class Lowerer {
         *dyn_index = iv[0];
         *dyn_stride = stride;
         *dyn_count = count;
+        // From here on the components are element 0's: later members and constant
+        // subscripts (a[i][1], s[i].f) select within it; element i is the same selection
+        // `stride` components further (an array's elements are contiguous).
+        out->comps.resize(size_t(stride));
         return true;
       }
       case ExprKind::Cast: {
@@ -406,7 +410,8 @@ class Lowerer {
       VReg hit = b.emit(Op::seq, dyn, k(float(i)));
       pred_ = has_pred_ ? b.emit(Op::land, saved, hit) : hit;
       has_pred_ = true;
-      std::vector<int> comps(lv.comps.begin() + i * stride, lv.comps.begin() + (i + 1) * stride);
+      std::vector<int> comps = lv.comps;
+      for (int& c : comps) c += i * stride;
       assign_components(lv.var, comps, v, loc);
       pred_ = saved;
       has_pred_ = saved_has;
