@@ -77,6 +77,7 @@ void PixelHistoryRecorder::triangle(const raster::TriangleEvent& e) {
                            int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
       keep = true;
       c.back = area < 0;
+      c.no_area = area == 0;
     }
   }
   if (e.outcodes != 0) {  // does the triangle before clipping cover the sample?
@@ -258,9 +259,8 @@ void PixelHistoryRecorder::end_draw() {
       Fragment f = base_fragment(c.primitive);
       f.clipped = true;
       f.fate = FragmentFate::Clipped;
-      f.reason =
-          "clipped: the unclipped triangle covers the sample, but the part over it is outside " +
-          clip_plane_names(state_, c.outcodes);
+      f.reason = "the unclipped triangle covers the sample, but the part over it is outside " +
+                 clip_plane_names(state_, c.outcodes);
       out.push_back(f);
       continue;
     }
@@ -286,8 +286,12 @@ void PixelHistoryRecorder::end_draw() {
       f.clipped = c.outcodes != 0;
       f.front = !c.back;
       f.fate = FragmentFate::Culled;
-      f.reason = std::string("culled: ") + (c.back ? "counter-clockwise" : "clockwise") +
-                 " on screen and CullMode = " + cull_name(state_.cull_mode);
+      f.reason =
+          c.no_area
+              ? std::string("the triangle has no area on screen (zero-area triangles are culled)")
+              : std::string(c.back ? "counter-clockwise" : "clockwise") +
+                    " on screen, and CullMode = " + cull_name(state_.cull_mode) +
+                    " culls that winding";
       out.push_back(f);
     }
   }

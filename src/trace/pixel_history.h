@@ -35,6 +35,7 @@ class PixelHistoryRecorder : public host::FrameTrace {
     bool covered = false;           // Drawn: covers() at the pixel
     bool unclipped_covers = false;  // clipped primitives: the unclipped triangle covers it
     bool back = false;              // Culled: counter-clockwise on screen
+    bool no_area = false;           // Culled: zero area on screen
     std::array<int64_t, 3> edges{};
     std::array<bool, 3> top_left{};
     uint32_t ref[3] = {};
