@@ -45,6 +45,12 @@ TEST(InterpSuperinstructions, PlannerFusesDotsAndNormalizesOnlyWhereExact) {
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0].kind, StepKind::Norm3);
   EXPECT_EQ(s[0].count, 7);
+  // The Fast precision's normalize fuses too.
+  std::vector<Instr> f = normalize_code();
+  f[3].op = Op::nrmrsq_fast;
+  s = plan_steps(program(f, 6));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].kind, StepKind::Norm3Fast);
   // A mad reading the partial sum as a factor: not a dot product.
   s = plan_steps(program({Instr{Op::mul, 3, 0, 1, 0}, Instr{Op::mad, 3, 3, 2, 3}}, 4));
   ASSERT_EQ(s.size(), 2u);
@@ -92,7 +98,8 @@ TEST(InterpSuperinstructions, EveryIsaMatchesTheScalarTwinOnFusedSequences) {
       code.push_back(Instr{Op::mad, t, any(), any(), coin(rng) ? t : any()});
       code.push_back(Instr{Op::mad, t, any(), any(), t});
       if (coin(rng) == 0) continue;  // a dot product alone
-      code.push_back(Instr{Op::nrmrsq, s, coin(rng) ? t : any(), 0, 0});
+      code.push_back(
+          Instr{coin(rng) & 1 ? Op::nrmrsq : Op::nrmrsq_fast, s, coin(rng) ? t : any(), 0, 0});
       for (int m = 0; m < 3; ++m) {
         uint16_t x = any();
         code.push_back(coin(rng) & 1 ? Instr{Op::mul, temp(), x, s, 0}

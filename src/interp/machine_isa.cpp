@@ -109,7 +109,7 @@ inline void run_dot(const Instr* c, int count, float* const* R, int n_dyn) {
 
 // A 3-term dot into t, nrmrsq s, t, three muls o_k = x_k * s: every register written gets its
 // final value (stored in instruction order, so a later write to the same register wins).
-template <int kN>
+template <int kN, bool kFast>
 inline void run_norm3(const Instr* c, float* const* R, int n_dyn) {
   const int n = kN ? kN : n_dyn;
   const float* x[3];
@@ -126,7 +126,7 @@ inline void run_norm3(const Instr* c, float* const* R, int n_dyn) {
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[0][base + l] * y[0][base + l];
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[1][base + l] * y[1][base + l] + t[l];
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[2][base + l] * y[2][base + l] + t[l];
-    for (int l = 0; l < kLaneChunk; ++l) r[l] = lane_nrmrsq(t[l]);
+    for (int l = 0; l < kLaneChunk; ++l) r[l] = kFast ? lane_nrmrsq_fast(t[l]) : lane_nrmrsq(t[l]);
     for (int l = 0; l < kLaneChunk; ++l) {
       o0[l] = m[0][base + l] * r[l];
       o1[l] = m[1][base + l] * r[l];
@@ -154,7 +154,10 @@ void run_steps(const Program& p, const Step* steps, size_t num_steps, float* con
         run_dot<kN>(code + s.first, s.count, R, n);
         break;
       case StepKind::Norm3:
-        run_norm3<kN>(code + s.first, R, n);
+        run_norm3<kN, false>(code + s.first, R, n);
+        break;
+      case StepKind::Norm3Fast:
+        run_norm3<kN, true>(code + s.first, R, n);
         break;
     }
   }

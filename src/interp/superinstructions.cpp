@@ -24,7 +24,7 @@ int dot_length(const std::vector<Instr>& code, size_t i) {
 bool is_norm3_tail(const std::vector<Instr>& code, size_t i, uint16_t t) {
   if (i + 4 > code.size()) return false;
   const Instr& r = code[i];
-  if (r.op != Op::nrmrsq || r.a != t) return false;
+  if ((r.op != Op::nrmrsq && r.op != Op::nrmrsq_fast) || r.a != t) return false;
   const uint16_t s = r.d;
   uint16_t outs[3];
   for (int k = 0; k < 3; ++k) {
@@ -53,7 +53,7 @@ std::vector<Step> plan_steps(const Program& p) {
     s.first = uint32_t(i);
     const int n = dot_length(code, i);
     if (n == 3 && is_norm3_tail(code, i + 3, code[i].d)) {
-      s.kind = StepKind::Norm3;
+      s.kind = code[i + 3].op == Op::nrmrsq ? StepKind::Norm3 : StepKind::Norm3Fast;
       s.count = 7;
     } else if (n >= 2) {
       s.kind = StepKind::Dot;

@@ -19,9 +19,10 @@
 namespace fxr::interp {
 
 enum class StepKind : uint8_t {
-  Single,  // code[first] alone
-  Dot,     // mul t, a, b; then count - 1 times: mad t, x, y, t   (count 2..4)
-  Norm3,   // a 3-term Dot into t; nrmrsq s, t; mul o0..o2, (x_k, s) in either order
+  Single,     // code[first] alone
+  Dot,        // mul t, a, b; then count - 1 times: mad t, x, y, t   (count 2..4)
+  Norm3,      // a 3-term Dot into t; nrmrsq s, t; mul o0..o2, (x_k, s) in either order
+  Norm3Fast,  // the same with nrmrsq_fast (the Fast precision)
 };
 
 struct Step {
