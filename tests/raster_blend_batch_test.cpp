@@ -69,6 +69,7 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
     p.src_alpha = pick(rng, kFactors), p.dest_alpha = pick(rng, kFactors);
     p.op = pick(rng, kOps), p.op_alpha = pick(rng, kOps);
     for (float& f : p.blend_factor) f = static_cast<float>(rng() % 256) / 255.0f;
+    p.srgb_write = rng() % 4 == 0;
     p.write_mask = rng() % 3 == 0 ? static_cast<uint32_t>(rng() % 16) : 0xfu;
     p.alpha_test = rng() % 3 == 0;
     p.alpha_func = pick(rng, kCmps);

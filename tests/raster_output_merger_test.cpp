@@ -364,3 +364,42 @@ TEST(OutputMergerScissor, LimitsWritesButKeepsHelperDerivatives) {
 
 }  // namespace
 }  // namespace fxr::raster
+
+namespace fxr::raster {
+namespace {
+
+// SRGBWriteEnable: RGB encoded with the exact sRGB curve, alpha stored linearly; with
+// blending the destination is decoded first and the blend happens in linear space.
+TEST(OutputMergerSrgb, WriteEncodesRgbAndBlendsInLinearSpace) {
+  auto encode = [](double x) {  // the exact curve, then unorm8 rounding
+    double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+    return static_cast<int>(s * 255.0 + 0.5);
+  };
+  auto decode = [](int v) {
+    double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  Scene s(8, 8);
+  s.state.srgb_write_enable = true;
+  Pipeline p(testing::config());
+  s.draw(p, quad(0.5f, 8, 8), testing::constant_shader(0.5f, 0.002f, 1.0f, 0.5f));
+  const uint8_t* px = &s.rt.unorm8[(3 * 8 + 3) * 4];
+  EXPECT_EQ(px[0], encode(0.5));    // 188, not 128
+  EXPECT_EQ(px[1], encode(0.002));  // the linear segment: 12.92 x
+  EXPECT_EQ(px[2], 255);
+  EXPECT_EQ(px[3], 128);  // alpha is not converted
+  // ONE/ONE blend of 0.25 onto that: decode(188) + 0.25, encoded again.
+  s.state.alpha_blend_enable = true;
+  s.state.src_blend = s.state.dest_blend = Blend::One;
+  s.draw(p, quad(0.5f, 8, 8), testing::constant_shader(0.25f, 0.0f, 0.0f, 0.25f));
+  EXPECT_EQ(px[0], encode(decode(encode(0.5)) + 0.25));
+  EXPECT_EQ(px[3], 128 + 64);
+  // Off again: plain unorm8 of the linear value.
+  s.state.srgb_write_enable = false;
+  s.state.alpha_blend_enable = false;
+  s.draw(p, quad(0.5f, 8, 8), testing::constant_shader(0.5f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(px[0], 128);
+}
+
+}  // namespace
+}  // namespace fxr::raster

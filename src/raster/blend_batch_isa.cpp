@@ -223,6 +223,13 @@ uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live
         w.d[c][l] = unorm8_to_float(static_cast<uint8_t>(w.dest[l] >> (8 * c)));
       }
     }
+    if (p.srgb_write) {  // RGB decoded with the exact curve (a table), alpha as it is
+      for (int c = 0; c < 3; ++c) {
+        for (int l = lo; l < hi; ++l) {
+          w.d[c][l] = srgb_unorm8_to_linear(static_cast<uint8_t>(w.dest[l] >> (8 * c)));
+        }
+      }
+    }
   }
   const Plane* out = w.s;
   if (p.blend) {
@@ -234,9 +241,17 @@ uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live
     }
     out = w.out;
   }
-  for (int l = lo; l < hi; ++l) {
-    w.packed[l] = unorm8_bits(out[0][l]) | unorm8_bits(out[1][l]) << 8 |
-                  unorm8_bits(out[2][l]) << 16 | unorm8_bits(out[3][l]) << 24;
+  if (p.srgb_write) {
+    for (int l = lo; l < hi; ++l) {
+      w.packed[l] = uint32_t{linear_to_srgb_unorm8(out[0][l])} |
+                    uint32_t{linear_to_srgb_unorm8(out[1][l])} << 8 |
+                    uint32_t{linear_to_srgb_unorm8(out[2][l])} << 16 | unorm8_bits(out[3][l]) << 24;
+    }
+  } else {
+    for (int l = lo; l < hi; ++l) {
+      w.packed[l] = unorm8_bits(out[0][l]) | unorm8_bits(out[1][l]) << 8 |
+                    unorm8_bits(out[2][l]) << 16 | unorm8_bits(out[3][l]) << 24;
+    }
   }
   const uint32_t keep = ~write_byte_mask(p.write_mask);
   if (keep != 0) {  // masked channels keep the destination's bytes
@@ -262,7 +277,8 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   uint64_t live = b.live;
   if (p.alpha_test) live &= alpha_test_bits(p.alpha_func, w.s[3], p.alpha_ref, n);
 
-  if (p.depth_test && !b.depth_tested) {  // quad by quad, in order: later quads see earlier depth writes
+  if (p.depth_test &&
+      !b.depth_tested) {  // quad by quad, in order: later quads see earlier depth writes
     DepthStencil& ds = *p.depth_stencil;
     for (int q = 0; q < b.num_quads; ++q) {
       unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;

@@ -1,11 +1,24 @@
 #include "raster/output_merger.h"
 
+#include <array>
 #include <cstddef>
 #include <cstring>
 
 #include "raster/formats.h"
+#include "texture/texture.h"
 
 namespace fxr::raster {
+
+float srgb_unorm8_to_linear(uint8_t v) {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (size_t i = 0; i < t.size(); ++i) t[i] = texture::srgb_to_linear(static_cast<float>(i) / 255.0f);
+    return t;
+  }();
+  return table[v];
+}
+
+uint8_t linear_to_srgb_unorm8(float x) { return float_to_unorm8(texture::linear_to_srgb(x)); }
 
 namespace {
 
@@ -163,6 +176,7 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
   p.depth_stencil = call.depth_stencil;
   p.unorm = call.target->format == ColorFormat::A8R8G8B8;
   p.half = call.target->format == ColorFormat::A16B16G16R16F;
+  p.srgb_write = p.unorm && s.srgb_write_enable;
   p.alpha_test = s.alpha_test_enable && s.alpha_func != Cmp::Always;
   p.alpha_func = s.alpha_func;
   p.alpha_ref = static_cast<float>(s.alpha_ref & 0xffu) / 255.0f;
@@ -206,7 +220,8 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
                   s.z_func == Cmp::Greater || s.z_func == Cmp::GreaterEqual;
   p.early_depth = p.depth_test && monotone && !ps.writes_depth && !ps.may_discard &&
                   !p.alpha_test && !p.stencil;
-  p.direct = p.unorm && !p.blend && p.write_mask == 0xf && !p.alpha_test && !p.stencil;
+  p.direct = p.unorm && !p.blend && p.write_mask == 0xf && !p.alpha_test && !p.stencil &&
+             !p.srgb_write;
   p.batched = p.unorm && !p.stencil && !p.direct;
   return p;
 }
@@ -241,7 +256,14 @@ bool merge_pixel(const OutputMergerPlan& p, int x, int y, const float rgba[4], f
   size_t base = pixel_index(rt.width, x, y) * 4;
   float d[4];
   if (p.blend || p.write_mask != 0xf) {
-    for (int c = 0; c < 4; ++c) d[c] = p.unorm ? unorm8_to_float(rt.unorm8[base + c]) : rt.floats[base + c];
+    for (int c = 0; c < 4; ++c) {
+      if (!p.unorm) {
+        d[c] = rt.floats[base + c];
+      } else {
+        const uint8_t v = rt.unorm8[base + c];
+        d[c] = p.srgb_write && c < 3 ? srgb_unorm8_to_linear(v) : unorm8_to_float(v);
+      }
+    }
   }
   float out[4];
   if (p.blend) {
@@ -256,7 +278,8 @@ bool merge_pixel(const OutputMergerPlan& p, int x, int y, const float rgba[4], f
   for (int c = 0; c < 4; ++c) {
     if (!(p.write_mask & (1u << c))) continue;
     if (p.unorm) {
-      rt.unorm8[base + c] = float_to_unorm8(out[c]);
+      const bool srgb = p.srgb_write && c < 3;
+      rt.unorm8[base + c] = srgb ? linear_to_srgb_unorm8(out[c]) : float_to_unorm8(out[c]);
     } else {
       rt.floats[base + c] = p.half ? round_to_half(out[c]) : out[c];
     }

@@ -36,6 +36,7 @@ struct OutputMergerPlan {
   bool alpha_test = false;
   Cmp alpha_func = Cmp::Always;
   float alpha_ref = 0.0f;    // AlphaRef / 255
+  bool srgb_write = false;   // SRGBWriteEnable on an A8R8G8B8 target (RGB only)
   bool depth_test = false;   // ZEnable with a depth buffer
   bool depth_write = false;  // and ZWriteEnable
   Cmp depth_func = Cmp::LessEqual;
@@ -93,6 +94,14 @@ inline bool depth_compare(const OutputMergerPlan& plan, uint32_t q, uint32_t sto
   }
   return compare(plan.depth_func, static_cast<float>(q), static_cast<float>(stored));
 }
+
+// SRGBWriteEnable (A8R8G8B8 targets, RGB only; float formats ignore it). fxr blends in
+// linear space, as D3D10 defines it: the destination is decoded with the exact sRGB curve,
+// blended, and the result encoded with the exact curve (the same curve as SRGBTexture,
+// texture/texture.h). D3D9 also allowed hardware to blend in sRGB space (d3d9-reference
+// §3 item 8, an ambiguity); fxr takes the linear reading.
+float srgb_unorm8_to_linear(uint8_t v);
+uint8_t linear_to_srgb_unorm8(float x);
 
 // One pixel that survived the shader: rgba is colour output 0 as written by the shader, z the
 // depth (interpolated plus bias, or the shader's), front the triangle's facing.
