@@ -270,6 +270,15 @@ TEST(PipelineDeterminism, IdenticalForAnyThreadCountAndTileSize) {
         EXPECT_TRUE(img == first) << "threads " << threads << " tile " << tile;
       }
     }
+    // Every build of the raster kernels (the batched blend path) this CPU runs.
+    for (interp::Isa isa : {interp::Isa::Generic, interp::Isa::Sse4, interp::Isa::Avx2,
+                            interp::Isa::Avx512}) {
+      if (!interp::isa_supported(isa)) continue;
+      PipelineConfig cfg = testing::config(2, 16);
+      cfg.isa = isa;
+      Image img = render_random(7, f, cfg, true, 6, 400, false);
+      EXPECT_TRUE(img == first) << "isa " << interp::isa_name(isa);
+    }
   }
 }
 
