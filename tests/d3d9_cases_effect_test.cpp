@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "fxr/fxr.h"
 
@@ -43,7 +44,8 @@ technique SM3 { pass { CullMode = NONE; ZEnable = FALSE;
     fxr::Camera cam;
     fxr::Status s = r->draw(e.value(), tech, fullscreen_quad(0.1f), fxr::identity(), cam);
     ASSERT_TRUE(s) << s.text;
-    const uint8_t* c = &r->rgba8()[(24 * 64 + 32) * 4];
+    const std::vector<uint8_t> px = r->rgba8();  // a copy: keep it alive
+    const uint8_t* c = &px[(24 * 64 + 32) * 4];
     for (int ch = 0; ch < 3; ++ch) {
       if (std::string(tech) == "SM2") {
         EXPECT_LE(std::abs(c[ch] - 0x7f), 1) << tech << " channel " << ch << " = " << int(c[ch]);
@@ -77,7 +79,8 @@ technique Srgb { pass { CullMode = NONE; SRGBWriteEnable = TRUE;
     ASSERT_TRUE(r);
     fxr::Camera cam;
     ASSERT_TRUE(r->draw(e.value(), tech, fullscreen_quad(0.5f), fxr::identity(), cam));
-    const uint8_t* c = &r->rgba8()[(8 * 16 + 8) * 4];
+    const std::vector<uint8_t> px = r->rgba8();
+    const uint8_t* c = &px[(8 * 16 + 8) * 4];
     EXPECT_EQ(c[0], expected[i]) << tech;
     EXPECT_EQ(c[3], 128) << tech;
     ++i;
