@@ -277,22 +277,10 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   uint64_t live = b.live;
   if (p.alpha_test) live &= alpha_test_bits(p.alpha_func, w.s[3], p.alpha_ref, n);
 
-  if (p.depth_test &&
-      !b.depth_tested) {  // quad by quad, in order: later quads see earlier depth writes
-    DepthStencil& ds = *p.depth_stencil;
+  if (p.depth_test && !b.depth_tested) {  // quad by quad, in order: later quads see earlier writes
     for (int q = 0; q < b.num_quads; ++q) {
-      unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
-      if (!m) continue;
-      uint32_t* row0 = ds.depth.data() + pixel_index(ds.width, b.x[q], b.y[q]);
-      uint32_t* const rows[2] = {row0, b.y[q] + 1 < ds.height ? row0 + ds.width : row0};
-      uint32_t zq[4];
-      if (b.zq) {
-        for (int i = 0; i < 4; ++i) zq[i] = b.zq[4 * q + i];
-      } else {
-        stored_depth4(p, b.z + 4 * q, zq);
-      }
-      unsigned pass = p.depth_quad(rows, zq, m, p.depth_write);
-      live &= ~(uint64_t{m & ~pass} << (4 * q));
+      const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+      if (m) live &= ~(uint64_t{m & ~depth_test_batch_quad(p, b, q, m)} << (4 * q));
     }
   }
 

@@ -304,16 +304,7 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
     unsigned live = static_cast<unsigned>(b.live >> (4 * q)) & 0xfu;
     if (!live) continue;
     if (p.depth_test && !b.depth_tested) {
-      DepthStencil& ds = *p.depth_stencil;
-      uint32_t* row0 = ds.depth.data() + pixel_index(ds.width, b.x[q], b.y[q]);
-      uint32_t* const rows[2] = {row0, b.y[q] + 1 < ds.height ? row0 + ds.width : row0};
-      uint32_t zq[4];
-      if (b.zq) {
-        for (int i = 0; i < 4; ++i) zq[i] = b.zq[4 * q + i];
-      } else {
-        stored_depth4(p, b.z + 4 * q, zq);
-      }
-      live = p.depth_quad(rows, zq, live, p.depth_write);
+      live = depth_test_batch_quad(p, b, q, live);
       if (!live) continue;
     }
     if (live == 0xfu) {  // both rows of the quad, two pixels each

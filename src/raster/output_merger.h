@@ -10,6 +10,7 @@
 #pragma once
 
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 
 #include "raster/formats.h"
@@ -151,6 +152,24 @@ struct MergeBatch {
   // depth, so the buffer is unchanged and the late test would repeat the same answer.
   bool depth_tested = false;
 };
+// The late depth test of quad q of a batch on its lanes `live` (plan.depth_test): the
+// stored-format depth from batch.zq (or computed from batch.z), tested and written through
+// plan.depth_quad. Returns the lanes that pass. Shared by the batched paths.
+inline unsigned depth_test_batch_quad(const OutputMergerPlan& plan, const MergeBatch& batch,
+                                      int q, unsigned live) {
+  DepthStencil& ds = *plan.depth_stencil;
+  uint32_t* row0 = ds.depth.data() + static_cast<size_t>(batch.y[q]) * static_cast<size_t>(ds.width) +
+                   static_cast<size_t>(batch.x[q]);
+  uint32_t* const rows[2] = {row0, batch.y[q] + 1 < ds.height ? row0 + ds.width : row0};
+  uint32_t zq[4];
+  if (batch.zq) {
+    for (int i = 0; i < 4; ++i) zq[i] = batch.zq[4 * q + i];
+  } else {
+    stored_depth4(plan, batch.z + 4 * q, zq);
+  }
+  return plan.depth_quad(rows, zq, live, plan.depth_write);
+}
+
 uint64_t merge_batch(const OutputMergerPlan& plan, const MergeBatch& batch);
 
 // merge_batch's path when plan.batched (blend_batch_isa.cpp, the build of plan.isa);
