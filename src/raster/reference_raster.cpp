@@ -52,6 +52,24 @@ float input_value(const PixelInput& in, const TriangleSetup& t, const float* con
   return 0.0f;
 }
 
+// The reference walk, one 2x2 quad at a time over the triangle's bounding box: `f(qx, qy,
+// mask)` for each quad with a covered pixel (bit l: pixel (qx + (l & 1), qy + (l >> 1))).
+// Both references (float and double) walk with it, so they cover the same pixels.
+template <typename QuadFn>
+void for_each_covered_quad(const TriangleSetup& t, QuadFn&& f) {
+  for (int qy = t.min_y & ~1; qy <= t.max_y; qy += 2) {
+    for (int qx = t.min_x & ~1; qx <= t.max_x; qx += 2) {
+      unsigned mask = 0;
+      for (int l = 0; l < 4; ++l) {
+        int x = qx + (l & 1), y = qy + (l >> 1);
+        bool in_box = x >= t.min_x && x <= t.max_x && y >= t.min_y && y <= t.max_y;
+        if (in_box && covers(t, x, y)) mask |= 1u << l;
+      }
+      if (mask != 0) f(qx, qy, mask);
+    }
+  }
+}
+
 }  // namespace
 
 DrawStats reference_draw(const DrawCall& call, const PipelineConfig& config) {
@@ -81,38 +99,29 @@ DrawStats reference_draw(const DrawCall& call, const PipelineConfig& config) {
                          vertex_varyings(call, tris, t.vertex[1]),
                          vertex_varyings(call, tris, t.vertex[2])};
     const float* flat = vertex_varyings(call, tris, t.flat_vertex);
-    for (int qy = t.min_y & ~1; qy <= t.max_y; qy += 2) {
-      for (int qx = t.min_x & ~1; qx <= t.max_x; qx += 2) {
-        unsigned mask = 0;
-        float z[4];
-        for (int l = 0; l < 4; ++l) {
-          int x = qx + (l & 1), y = qy + (l >> 1);
-          bool in_box = x >= t.min_x && x <= t.max_x && y >= t.min_y && y <= t.max_y;
-          if (in_box && covers(t, x, y)) mask |= 1u << l;
+    for_each_covered_quad(t, [&](int qx, int qy, unsigned mask) {
+      float z[4];
+      for (int l = 0; l < 4; ++l) {
+        int x = qx + (l & 1), y = qy + (l >> 1);
+        PixelValues p = interpolate(t, x, y);
+        z[l] = p.z;
+        for (size_t i = 0; i < ps.inputs.size(); ++i) {
+          inputs[i * kBatchLanes + l] = input_value(ps.inputs[i], t, v, flat, nv, p, x, y);
         }
-        if (mask == 0) continue;
-        for (int l = 0; l < 4; ++l) {
-          int x = qx + (l & 1), y = qy + (l >> 1);
-          PixelValues p = interpolate(t, x, y);
-          z[l] = p.z;
-          for (size_t i = 0; i < ps.inputs.size(); ++i) {
-            inputs[i * kBatchLanes + l] = input_value(ps.inputs[i], t, v, flat, nv, p, x, y);
-          }
-        }
-        PixelBatch b;
-        b.num_quads = 1;
-        b.inputs = inputs.data();
-        b.color = color.data();
-        b.depth = ps.writes_depth ? depth.data() : nullptr;
-        b.live = mask;
-        ps.run(b, 0);
-        ++stats.quads_shaded;
-        unsigned live = static_cast<unsigned>(b.live) & mask;
-        const float* zs = ps.writes_depth ? depth.data() : z;
-        stats.pixels_written +=
-            static_cast<uint64_t>(merge_quad(om, qx, qy, live, color.data(), zs, 0, t.front));
       }
-    }
+      PixelBatch b;
+      b.num_quads = 1;
+      b.inputs = inputs.data();
+      b.color = color.data();
+      b.depth = ps.writes_depth ? depth.data() : nullptr;
+      b.live = mask;
+      ps.run(b, 0);
+      ++stats.quads_shaded;
+      unsigned live = static_cast<unsigned>(b.live) & mask;
+      const float* zs = ps.writes_depth ? depth.data() : z;
+      stats.pixels_written +=
+          static_cast<uint64_t>(merge_quad(om, qx, qy, live, color.data(), zs, 0, t.front));
+    });
   }
   return stats;
 }
@@ -286,69 +295,60 @@ DrawStats reference_draw_double(const DrawCall& call, const PipelineConfig& conf
       }
     }
     const bool flat_exact = !(t.flat_vertex & kClippedVertexBit);
-    for (int qy = t.min_y & ~1; qy <= t.max_y; qy += 2) {
-      for (int qx = t.min_x & ~1; qx <= t.max_x; qx += 2) {
-        unsigned mask = 0;
-        float z[4];
-        for (int l = 0; l < 4; ++l) {
-          int x = qx + (l & 1), y = qy + (l >> 1);
-          bool in_box = x >= t.min_x && x <= t.max_x && y >= t.min_y && y <= t.max_y;
-          if (in_box && covers(t, x, y)) mask |= 1u << l;
-        }
-        if (mask == 0) continue;
-        for (int l = 0; l < 4; ++l) {
-          int x = qx + (l & 1), y = qy + (l >> 1);
-          PixelValues p = interpolate(t, x, y);
-          z[l] = p.z;
-          double b1 = p.b1, b2 = p.b2;
-          if (exact) barycentrics_double(t, w, x, y, &b1, &b2);
-          for (size_t i = 0; i < ni; ++i) {
-            const PixelInput& in = ps.inputs[i];
-            inputs[i * kBatchLanes + static_cast<size_t>(l)] =
-                input_value(in, t, v, flat, nv, p, x, y);
-            double value = inputs[i * kBatchLanes + static_cast<size_t>(l)];
-            if (in.source == InputSource::Varying && in.varying < nv) {
-              const double a0 = exact ? dvv[0][in.varying] : v[0][in.varying];
-              const double a1 = exact ? dvv[1][in.varying] : v[1][in.varying];
-              const double a2 = exact ? dvv[2][in.varying] : v[2][in.varying];
-              value = (a0 + b1 * (a1 - a0)) + b2 * (a2 - a0);
-            } else if (in.source == InputSource::Flat && in.varying < nv && flat_exact) {
-              value = dv.varyings[size_t{t.flat_vertex} * nv + in.varying];
-            }
-            dinputs[i * 4 + static_cast<size_t>(l)] = value;
+    for_each_covered_quad(t, [&](int qx, int qy, unsigned mask) {
+      float z[4];
+      for (int l = 0; l < 4; ++l) {
+        int x = qx + (l & 1), y = qy + (l >> 1);
+        PixelValues p = interpolate(t, x, y);
+        z[l] = p.z;
+        double b1 = p.b1, b2 = p.b2;
+        if (exact) barycentrics_double(t, w, x, y, &b1, &b2);
+        for (size_t i = 0; i < ni; ++i) {
+          const PixelInput& in = ps.inputs[i];
+          inputs[i * kBatchLanes + static_cast<size_t>(l)] =
+              input_value(in, t, v, flat, nv, p, x, y);
+          double value = inputs[i * kBatchLanes + static_cast<size_t>(l)];
+          if (in.source == InputSource::Varying && in.varying < nv) {
+            const double a0 = exact ? dvv[0][in.varying] : v[0][in.varying];
+            const double a1 = exact ? dvv[1][in.varying] : v[1][in.varying];
+            const double a2 = exact ? dvv[2][in.varying] : v[2][in.varying];
+            value = (a0 + b1 * (a1 - a0)) + b2 * (a2 - a0);
+          } else if (in.source == InputSource::Flat && in.varying < nv && flat_exact) {
+            value = dv.varyings[size_t{t.flat_vertex} * nv + in.varying];
           }
-        }
-        PixelBatch b;
-        b.num_quads = 1;
-        b.inputs = inputs.data();
-        b.color = color.data();
-        b.depth = ps.writes_depth ? depth.data() : nullptr;
-        b.live = mask;
-        ps.run(b, 0);
-        ++stats.quads_shaded;
-        shader(dinputs.data(), dcolor);
-        unsigned live = static_cast<unsigned>(b.live) & mask;
-        const float* zs = ps.writes_depth ? depth.data() : z;
-        for (int l = 0; l < 4; ++l) {
-          if (!(live & (1u << l))) continue;
-          const int x = qx + (l & 1), y = qy + (l >> 1);
-          const RenderTarget& rt = *om.target;
-          const size_t at =
-              (static_cast<size_t>(y) * static_cast<size_t>(rt.width) + static_cast<size_t>(x)) * 4;
-          double before[4];
-          for (int c = 0; c < 4; ++c)
-            before[c] = om.unorm ? double(rt.unorm8[at + c]) / 255.0 : double(rt.floats[at + c]);
-          const float rgba[4] = {color[static_cast<size_t>(l)],
-                                 color[kBatchLanes + static_cast<size_t>(l)],
-                                 color[2 * kBatchLanes + static_cast<size_t>(l)],
-                                 color[3 * kBatchLanes + static_cast<size_t>(l)]};
-          if (!merge_pixel(om, x, y, rgba, zs[l], t.front)) continue;
-          const double drgba[4] = {dcolor[l], dcolor[4 + l], dcolor[8 + l], dcolor[12 + l]};
-          store_double(om, x, y, drgba, before);
-          ++stats.pixels_written;
+          dinputs[i * 4 + static_cast<size_t>(l)] = value;
         }
       }
-    }
+      PixelBatch b;
+      b.num_quads = 1;
+      b.inputs = inputs.data();
+      b.color = color.data();
+      b.depth = ps.writes_depth ? depth.data() : nullptr;
+      b.live = mask;
+      ps.run(b, 0);
+      ++stats.quads_shaded;
+      shader(dinputs.data(), dcolor);
+      unsigned live = static_cast<unsigned>(b.live) & mask;
+      const float* zs = ps.writes_depth ? depth.data() : z;
+      for (int l = 0; l < 4; ++l) {
+        if (!(live & (1u << l))) continue;
+        const int x = qx + (l & 1), y = qy + (l >> 1);
+        const RenderTarget& rt = *om.target;
+        const size_t at =
+            (static_cast<size_t>(y) * static_cast<size_t>(rt.width) + static_cast<size_t>(x)) * 4;
+        double before[4];
+        for (int c = 0; c < 4; ++c)
+          before[c] = om.unorm ? double(rt.unorm8[at + c]) / 255.0 : double(rt.floats[at + c]);
+        const float rgba[4] = {color[static_cast<size_t>(l)],
+                               color[kBatchLanes + static_cast<size_t>(l)],
+                               color[2 * kBatchLanes + static_cast<size_t>(l)],
+                               color[3 * kBatchLanes + static_cast<size_t>(l)]};
+        if (!merge_pixel(om, x, y, rgba, zs[l], t.front)) continue;
+        const double drgba[4] = {dcolor[l], dcolor[4 + l], dcolor[8 + l], dcolor[12 + l]};
+        store_double(om, x, y, drgba, before);
+        ++stats.pixels_written;
+      }
+    });
   }
   return stats;
 }
