@@ -278,6 +278,7 @@ Result<Mesh> Mesh::from_streams(const std::vector<VertexStream>& streams, const 
       else if (sem == "TANGENT0") m.tangents.push_back({get(s, v, 0, 0), get(s, v, 1, 0), get(s, v, 2, 0), get(s, v, 3, 1)});
       else if (sem == "BINORMAL0") m.binormals.push_back({get(s, v, 0, 0), get(s, v, 1, 0), get(s, v, 2, 0)});
       else if (sem == "COLOR0") m.colors.push_back({get(s, v, 0, 0), get(s, v, 1, 0), get(s, v, 2, 0), get(s, v, 3, 1)});
+      else if (sem == "COLOR1") m.colors1.push_back({get(s, v, 0, 0), get(s, v, 1, 0), get(s, v, 2, 0), get(s, v, 3, 1)});
       else if (sem == "TEXCOORD0") { m.texcoords0.push_back(get(s, v, 0, 0)); m.texcoords0.push_back(get(s, v, 1, 0)); }
       else if (sem == "TEXCOORD1") { m.texcoords1.push_back(get(s, v, 0, 0)); m.texcoords1.push_back(get(s, v, 1, 0)); }
       else return Result<Mesh>::failure(error_status("E6003", "unsupported vertex stream semantic '" + s.semantic + "'"));

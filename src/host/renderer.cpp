@@ -5,7 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "host/fixed_function.h"
 #include "host/reference_render.h"
+#include "raster/fog.h"
 #include "interp/approximate.h"
 
 namespace fxr::host {
@@ -70,6 +72,7 @@ Stream mesh_stream(const scene::Mesh& m, const std::string& semantic) {
   if (is("TEXCOORD0") && !m.texcoords0.empty()) return {m.texcoords0.data(), 2};
   if (is("TEXCOORD1") && !m.texcoords1.empty()) return {m.texcoords1.data(), 2};
   if (is("COLOR0") && !m.colors.empty()) return {&m.colors[0].x, 4};
+  if (is("COLOR1") && !m.colors1.empty()) return {&m.colors1[0].x, 4};
   return {};
 }
 
@@ -77,6 +80,15 @@ Stream mesh_stream(const scene::Mesh& m, const std::string& semantic) {
 float fetched_value(const Stream& s, int component, size_t v) {
   if (s.data && component < s.stride) return s.data[v * size_t(s.stride) + size_t(component)];
   return component == 3 ? 1.0f : 0.0f;
+}
+
+void add_draw_stats(const raster::DrawStats& ds, raster::DrawStats* total) {
+  total->triangles_in += ds.triangles_in;
+  total->triangles_culled += ds.triangles_culled;
+  total->triangles_clipped += ds.triangles_clipped;
+  total->triangles_drawn += ds.triangles_drawn;
+  total->quads_shaded += ds.quads_shaded;
+  total->pixels_written += ds.pixels_written;
 }
 
 // "NORMAL0.y": a signature entry's component, as traces name it.
@@ -121,6 +133,14 @@ void Renderer::apply_pass_states(const fx::PassModel& pass, raster::RasterState*
       case 24: rs->alpha_ref = v & 0xff; break;
       case 25: rs->alpha_func = raster::Cmp(v); break;
       case 27: rs->alpha_blend_enable = v != 0; break;
+      case 28: rs->fog.enable = v != 0; break;
+      case 34: rs->fog.color = v; break;
+      case 35: rs->fog.table_mode = raster::FogMode(v & 3); break;
+      case 36: rs->fog.start = f; break;
+      case 37: rs->fog.end = f; break;
+      case 38: rs->fog.density = f; break;
+      case 48: rs->fog.range = v != 0; break;
+      case 140: rs->fog.vertex_mode = raster::FogMode(v & 3); break;
       case 52: rs->stencil_enable = v != 0; break;
       case 53: rs->stencil_cw.fail = raster::StencilOp(v); break;
       case 54: rs->stencil_cw.zfail = raster::StencilOp(v); break;
@@ -147,7 +167,7 @@ void Renderer::apply_pass_states(const fx::PassModel& pass, raster::RasterState*
       case 207: rs->src_blend_alpha = raster::Blend(v); break;
       case 208: rs->dest_blend_alpha = raster::Blend(v); break;
       case 209: rs->blend_op_alpha = raster::BlendOp(v); break;
-      default: break;  // fixed-function states (lighting, fog, texture stages) do not apply
+      default: break;  // fixed-function vertex and texture states: host/fixed_function.h
     }
   }
 }
@@ -183,11 +203,16 @@ bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, con
       if (std::find(semantic_warnings.begin(), semantic_warnings.end(), w) == semantic_warnings.end())
         semantic_warnings.push_back(w);
     raster::RasterState state;  // device defaults at the start of the technique
+    FixedFunctionState ffp;     // and the host's transforms
+    ffp.world = item.world;
+    ffp.view = camera.view;
+    ffp.projection = camera.projection;
     bool ok = true;
     for (size_t pass_index = 0; pass_index < technique.passes.size(); ++pass_index) {
       const fx::PassModel& pass = technique.passes[pass_index];
       apply_pass_states(pass, &state);
-      if (!draw_pass(effect, pass, item, state, diags, stats, int(item_index), int(pass_index))) {
+      apply_fixed_function_states(pass, &ffp);
+      if (!draw_pass(effect, pass, item, state, ffp, diags, stats, int(item_index), int(pass_index))) {
         ok = false;
         break;
       }
@@ -224,19 +249,65 @@ const texture::EffectTextures* Renderer::textures_for(const fx::Effect& effect, 
   return textures_.textures.get();
 }
 
+bool Renderer::draw_fixed_function_pass(const fx::PassModel& pass, const DrawItem& item,
+                                        const raster::RasterState& state, const FixedFunctionState& ffp,
+                                        fx::Diagnostics& diags, FrameStats* stats) {
+  if (settings_.precision == Precision::DoubleReference) {
+    diags.error("E9005", pass.loc, "pass '" + pass.name + "' has no shaders; the double-precision reference "
+                                   "draws only shader passes");
+    return false;
+  }
+  const scene::Mesh& mesh = *item.mesh;
+  FixedFunctionDraw d;
+  d.ffp = &ffp;
+  d.state = &state;
+  d.vertices.count = uint32_t(mesh.vertex_count());
+  d.vertices.position = mesh.positions.empty() ? nullptr : &mesh.positions[0].x;
+  d.vertices.diffuse = mesh.colors.empty() ? nullptr : &mesh.colors[0].x;
+  d.vertices.specular = mesh.colors1.empty() ? nullptr : &mesh.colors1[0].x;
+  d.indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
+  d.index_count = uint32_t(mesh.indices.empty() ? mesh.vertex_count() : mesh.indices.size());
+  d.viewport = raster::Viewport{0, 0, settings_.width, settings_.height, 0.0f, 1.0f};
+  d.target = &target_;
+  d.depth_stencil = &depth_;
+  auto t0 = std::chrono::steady_clock::now();
+  raster::DrawStats ds;
+  if (!draw_fixed_function(pipeline_, d, pass.loc, diags, &ds)) return false;
+  if (stats) {
+    stats->raster_ms += ms_since(t0);
+    add_draw_stats(ds, &stats->raster);
+  }
+  return true;
+}
+
 bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
-                         const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats,
-                         int item_index, int pass_index) {
+                         const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
+                         FrameStats* stats, int item_index, int pass_index) {
+  if (!pass.vertex_shader && !pass.pixel_shader) return draw_fixed_function_pass(pass, item, state, ffp, diags, stats);
   if (!pass.vertex_shader || !pass.pixel_shader) {
-    diags.error("E9005", pass.loc, "pass '" + pass.name +
-                                       "' has no vertex or pixel shader; the fixed-function pipeline is not implemented");
+    diags.error("E9005", pass.loc, "pass '" + pass.name + "' has only one of a vertex and a pixel shader; mixing a "
+                                   "shader with the fixed-function pipeline is not implemented");
     return false;
   }
   auto t0 = std::chrono::steady_clock::now();
   const fx::LoweredShader* ps = compile(effect, pass.pixel_shader, {}, diags);
   if (!ps) return false;
+  // The fog stage (raster/fog.h): none for shader model 3; pixel fog from w when an effect
+  // state set a projection that is not affine (the host's camera is not a device transform
+  // for shader passes); vertex fog from the vertex shader's FOG output, kept only then.
+  fx::ShaderProfile vs_profile, ps_profile;
+  fx::parse_profile(pass.vertex_shader->profile, &vs_profile);
+  fx::parse_profile(pass.pixel_shader->profile, &ps_profile);
+  const raster::FogPlan fog = raster::make_fog_plan(
+      state.fog, vs_profile.major >= 3 || ps_profile.major >= 3,
+      !ffp.projection_set || raster::projection_is_affine(ffp.projection.m));
+  if (fog.source != raster::FogSource::Off && settings_.precision == Precision::DoubleReference) {
+    diags.error("E9005", pass.loc, "pass '" + pass.name + "' uses fog; the double-precision reference has no fog stage");
+    return false;
+  }
   std::vector<std::string> needed;
   for (const fx::ShaderSignatureEntry& e : ps->inputs) needed.push_back(e.semantic);
+  if (fog.source == raster::FogSource::Vertex) needed.push_back("FOG0");
   const fx::LoweredShader* vs = compile(effect, pass.vertex_shader, needed, diags);
   if (!vs) return false;
   last_vs_ = vs;
@@ -322,6 +393,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     }
   });
   if (stats) stats->vertex_ms += ms_since(t1);
+  const uint32_t pixel_fog_first = raster::append_fog_varyings(fog, &sv);
 
   // ---- link: pixel shader inputs from vertex outputs by semantic ----
   raster::PixelShader pshader;
@@ -349,6 +421,23 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       pshader.inputs[size_t(e.first + c)] = pi;
     }
   }
+  // The fog stage's inputs follow the shader's: the FOG output's varying (unwritten: 1, no
+  // fog) or the appended clip z and w.
+  const size_t fog_input = pshader.inputs.size();
+  for (int k = 0; k < fog.varyings(); ++k) {
+    raster::PixelInput pi;
+    pi.varying = uint16_t(pixel_fog_first + uint32_t(k));
+    if (fog.source == raster::FogSource::Vertex) {
+      pi.source = raster::InputSource::Constant;
+      pi.constant = 1.0f;
+      for (size_t o = 0; o < vs->outputs.size(); ++o)
+        if (vs->outputs[o].semantic == "FOG0") {
+          pi.source = raster::InputSource::Varying;
+          pi.varying = uint16_t(varying_of_output[o].first);
+        }
+    }
+    pshader.inputs.push_back(pi);
+  }
   int color_first = -1, color_count = 0, depth_out = -1;
   for (const fx::ShaderSignatureEntry& o : ps->outputs) {
     if (o.semantic == "COLOR0") {
@@ -362,7 +451,8 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   pshader.writes_depth = depth_out >= 0;
   pshader.may_discard = ps->program.uses_kill;
   const interp::Program* prog = &ps->program;
-  pshader.run = [this, prog, color_first, color_count, depth_out, ps_table](raster::PixelBatch& b, unsigned worker) {
+  pshader.run = [this, prog, color_first, color_count, depth_out, ps_table, fog, fog_input](raster::PixelBatch& b,
+                                                                                        unsigned worker) {
     interp::Machine& m = *machines_[worker];
     const size_t nin = prog->input_regs.size();
     const float* ptrs[256];
@@ -379,6 +469,11 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       }
     }
     if (depth_out >= 0 && b.depth) std::memcpy(b.depth, m.output(*prog, size_t(depth_out)), sizeof(float) * size_t(lanes));
+    if (fog.source != raster::FogSource::Off) {
+      const float* fog_in[2] = {b.inputs + fog_input * kBatchLanes,
+                                fog.varyings() > 1 ? b.inputs + (fog_input + 1) * kBatchLanes : nullptr};
+      raster::apply_fog(fog, fog_in, b.color, lanes);
+    }
   };
   if (ps->program.input_regs.size() > 256) {
     diags.error("E5002", pass.loc, "pixel shader reads more than 256 input scalars");
@@ -436,7 +531,9 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       for (size_t e = 0; e < vs->outputs.size(); ++e)
         for (int c = 0; c < varying_of_output[e].second; ++c)
           traced.varying_names[size_t(varying_of_output[e].first + c)] = component_name(vs->outputs[e].semantic, vs->outputs[e].component + c);
-      traced.pixel_input_names.resize(pshader.inputs.size());
+      for (uint32_t k = nvary; k < sv.num_varyings; ++k)
+        traced.varying_names.push_back(k == pixel_fog_first && fog.source == raster::FogSource::PixelZ ? "fog.z" : "fog.w");
+      traced.pixel_input_names.resize(pshader.inputs.size(), "fog");
       for (const fx::ShaderSignatureEntry& e : ps->inputs)
         for (int c = 0; c < e.components; ++c) traced.pixel_input_names[size_t(e.first + c)] = component_name(e.semantic, e.component + c);
       traced.vertex_shader = vs;
@@ -451,12 +548,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   }
   if (stats) {
     stats->raster_ms += ms_since(t2);
-    stats->raster.triangles_in += ds.triangles_in;
-    stats->raster.triangles_culled += ds.triangles_culled;
-    stats->raster.triangles_clipped += ds.triangles_clipped;
-    stats->raster.triangles_drawn += ds.triangles_drawn;
-    stats->raster.quads_shaded += ds.quads_shaded;
-    stats->raster.pixels_written += ds.pixels_written;
+    add_draw_stats(ds, &stats->raster);
   }
   return true;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fx/effect.h"
+#include "host/fixed_function.h"
 #include "host/frame_trace.h"
 #include "host/semantics.h"
 #include "interp/machine.h"
@@ -126,8 +127,11 @@ class Renderer {
   } textures_;
   const texture::EffectTextures* textures_for(const fx::Effect& effect, fx::Diagnostics& diags);
   bool draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
-                 const raster::RasterState& state, fx::Diagnostics& diags, FrameStats* stats,
-                 int item_index = 0, int pass_index = 0);
+                 const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
+                 FrameStats* stats, int item_index = 0, int pass_index = 0);
+  // A pass with neither shader: host/fixed_function.h.
+  bool draw_fixed_function_pass(const fx::PassModel& pass, const DrawItem& item, const raster::RasterState& state,
+                                const FixedFunctionState& ffp, fx::Diagnostics& diags, FrameStats* stats);
 };
 
 }  // namespace fxr::host

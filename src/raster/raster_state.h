@@ -28,6 +28,19 @@ enum class Topology : uint8_t {  // D3DPRIMITIVETYPE
   TriangleFan = 6,
 };
 
+enum class FogMode : uint8_t { None = 0, Exp = 1, Exp2 = 2, Linear = 3 };  // D3DFOGMODE
+
+// The fixed fog states (D3DRS_FOG*, d3d9-reference §2 defaults). raster/fog.h turns them into
+// the fog stage of a draw.
+struct FogState {
+  bool enable = false;
+  uint32_t color = 0;  // D3DCOLOR 0xAARRGGBB; alpha is not used
+  FogMode table_mode = FogMode::None;   // pixel fog; takes precedence over vertex fog
+  FogMode vertex_mode = FogMode::None;  // vertex fog (fixed-function vertex processing only)
+  float start = 0.0f, end = 1.0f, density = 1.0f;
+  bool range = false;  // RangeFogEnable: vertex fog from the eye distance instead of eye z
+};
+
 struct Rect {
   int left = 0, top = 0, right = 0, bottom = 0;  // right/bottom exclusive
 };
@@ -71,6 +84,7 @@ struct RasterState {
   uint32_t blend_factor = 0xffffffff;  // D3DCOLOR ARGB
   uint32_t color_write_enable = 0xf;   // bit 0 red, 1 green, 2 blue, 3 alpha
   bool srgb_write_enable = false;
+  FogState fog;
 };
 
 struct Viewport {  // D3DVIEWPORT9

@@ -23,6 +23,7 @@ struct Mesh {
   std::vector<float> texcoords0; // TEXCOORD0, 2 floats per vertex
   std::vector<float> texcoords1; // TEXCOORD1, 2 floats per vertex
   std::vector<Vec4> colors;      // COLOR0
+  std::vector<Vec4> colors1;     // COLOR1 (the fixed-function specular colour)
   std::vector<uint32_t> indices; // triangle list, clockwise on screen = front (D3D9)
 
   size_t vertex_count() const { return positions.size(); }

@@ -1,0 +1,336 @@
+#include "host/fixed_function.h"
+
+#include <cmath>
+#include <string>
+
+#include "fx/state_table.h"
+
+namespace fxr::host {
+
+using raster::FogSource;
+using raster::kBatchLanes;
+
+namespace {
+
+// D3DTEXTUREOP and D3DTA values (d3d9-reference §2; src/fx/state_table.cpp).
+enum : uint32_t {
+  kTopDisable = 1,
+  kTopSelectArg1 = 2,
+  kTopSelectArg2 = 3,
+  kTopModulate = 4,
+  kTopModulate2x = 5,
+  kTopModulate4x = 6,
+  kTopAdd = 7,
+};
+enum : uint32_t {
+  kTaDiffuse = 0,
+  kTaCurrent = 1,
+  kTaTexture = 2,
+  kTaTFactor = 3,
+  kTaSpecular = 4,
+  kTaSelectMask = 0xf,
+  kTaComplement = 0x10,
+  kTaAlphaReplicate = 0x20,
+};
+
+float saturate(float f) {
+  if (!(f > 0.0f)) return 0.0f;
+  return f < 1.0f ? f : 1.0f;
+}
+
+scene::Mat4 matrix_of(const fx::StateValue& sv) {
+  const std::vector<float>& n = sv.reference ? sv.reference->value : sv.numbers;
+  scene::Mat4 m = scene::Mat4::identity();
+  if (n.size() < 16) return m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = n[size_t(r * 4 + c)];
+  return m;
+}
+
+bool op_supported(uint32_t op) {
+  return op >= kTopDisable && op <= kTopAdd;
+}
+bool arg_supported(uint32_t a) {
+  uint32_t s = a & kTaSelectMask;
+  return (a & ~(kTaSelectMask | kTaComplement | kTaAlphaReplicate)) == 0 &&
+         (s == kTaDiffuse || s == kTaCurrent || s == kTaTexture || s == kTaTFactor ||
+          s == kTaSpecular);
+}
+bool reads_arg1(uint32_t op) {
+  return op != kTopDisable && op != kTopSelectArg2;
+}
+bool reads_arg2(uint32_t op) {
+  return op != kTopDisable && op != kTopSelectArg1;
+}
+bool reads_texture(uint32_t op, uint32_t a1, uint32_t a2) {
+  return (reads_arg1(op) && (a1 & kTaSelectMask) == kTaTexture) ||
+         (reads_arg2(op) && (a2 & kTaSelectMask) == kTaTexture);
+}
+
+// Argument `a` of stage 0 (CURRENT is the diffuse colour there), all four channels.
+void stage_arg(uint32_t a, const float diffuse[4], const float specular[4], const float tfactor[4],
+               float out[4]) {
+  const float* src = diffuse;
+  switch (a & kTaSelectMask) {
+    case kTaTFactor:
+      src = tfactor;
+      break;
+    case kTaSpecular:
+      src = specular;
+      break;
+    default:
+      break;  // DIFFUSE, CURRENT (TEXTURE never gets here: see fixed_function_pixel)
+  }
+  for (int c = 0; c < 4; ++c) out[c] = (a & kTaAlphaReplicate) ? src[3] : src[c];
+  if (a & kTaComplement)
+    for (int c = 0; c < 4; ++c) out[c] = 1.0f - out[c];
+}
+
+float stage_op(uint32_t op, float a1, float a2, float current) {
+  switch (op) {
+    case kTopSelectArg1:
+      return saturate(a1);
+    case kTopSelectArg2:
+      return saturate(a2);
+    case kTopModulate:
+      return saturate(a1 * a2);
+    case kTopModulate2x:
+      return saturate(a1 * a2 * 2.0f);
+    case kTopModulate4x:
+      return saturate(a1 * a2 * 4.0f);
+    case kTopAdd:
+      return saturate(a1 + a2);
+    default:
+      return current;  // DISABLE
+  }
+}
+
+}  // namespace
+
+void apply_fixed_function_states(const fx::PassModel& pass, FixedFunctionState* s) {
+  using fx::StateClass;
+  for (const fx::StateValue& sv : pass.states) {
+    const fx::StateInfo& info = *sv.info;
+    if (info.cls == StateClass::Render) {
+      if (info.d3d_id == 137) s->lighting = sv.value != 0;
+      if (info.d3d_id == 29) s->specular_enable = sv.value != 0;
+      if (info.d3d_id == 60) s->texture_factor = sv.value;
+    } else if (info.cls == StateClass::Transform) {
+      if (info.d3d_id == 256 && sv.index == 0) s->world = matrix_of(sv);
+      if (info.d3d_id == 2) s->view = matrix_of(sv);
+      if (info.d3d_id == 3) {
+        s->projection = matrix_of(sv);
+        s->projection_set = true;
+      }
+    } else if (info.cls == StateClass::TextureStage && sv.index >= 0 && sv.index < 8) {
+      TextureStage& t = s->stages[sv.index];
+      switch (info.d3d_id) {
+        case 1:
+          t.color_op = sv.value;
+          break;
+        case 2:
+          t.color_arg1 = sv.value;
+          break;
+        case 3:
+          t.color_arg2 = sv.value;
+          break;
+        case 4:
+          t.alpha_op = sv.value;
+          break;
+        case 5:
+          t.alpha_arg1 = sv.value;
+          break;
+        case 6:
+          t.alpha_arg2 = sv.value;
+          break;
+        default:
+          break;  // the other stage states do not affect stage 0's arithmetic here
+      }
+    } else if (info.cls == StateClass::Other && std::string(info.name) == "Texture" &&
+               sv.reference && !s->bound_texture) {
+      s->bound_texture = &sv;
+    }
+  }
+}
+
+bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
+                                fx::Diagnostics& diags) {
+  auto fail = [&](const std::string& what) {
+    diags.error("E9005", loc, what);
+    return false;
+  };
+  if (s.lighting)
+    return fail(
+        "fixed-function lighting is not implemented (set Lighting = FALSE in a pass without "
+        "shaders)");
+  if (s.bound_texture)
+    return fail(
+        "fixed-function texturing is not implemented (a Texture[i] state in a pass without "
+        "shaders)");
+  const TextureStage& t = s.stages[0];
+  for (uint32_t op : {t.color_op, t.alpha_op})
+    if (!op_supported(op))
+      return fail("fixed-function texture operation " + std::to_string(op) +
+                  " on stage 0 is not implemented");
+  for (uint32_t a : {t.color_arg1, t.color_arg2, t.alpha_arg1, t.alpha_arg2})
+    if (!arg_supported(a))
+      return fail("fixed-function texture argument " + std::to_string(a) +
+                  " on stage 0 is not implemented");
+  for (int i = 1; i < 8; ++i)
+    if (s.stages[i].color_op != kTopDisable)
+      return fail("fixed-function texture stage " + std::to_string(i) +
+                  " is not implemented (ColorOp[" + std::to_string(i) + "] must be DISABLE)");
+  return true;
+}
+
+void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
+                          const float specular[4], float out[4]) {
+  float tfactor[4];
+  for (int c = 0; c < 3; ++c)
+    tfactor[c] = float((s.texture_factor >> (16 - 8 * c)) & 0xff) / 255.0f;
+  tfactor[3] = float(s.texture_factor >> 24) / 255.0f;
+  const TextureStage& t = s.stages[0];
+  float a1[4], a2[4];
+  // Colour: stage 0 DISABLE, or an operation reading the (unbound) texture, passes CURRENT.
+  if (t.color_op == kTopDisable || reads_texture(t.color_op, t.color_arg1, t.color_arg2)) {
+    for (int c = 0; c < 3; ++c) out[c] = diffuse[c];
+  } else {
+    stage_arg(t.color_arg1, diffuse, specular, tfactor, a1);
+    stage_arg(t.color_arg2, diffuse, specular, tfactor, a2);
+    for (int c = 0; c < 3; ++c) out[c] = stage_op(t.color_op, a1[c], a2[c], diffuse[c]);
+  }
+  if (t.color_op == kTopDisable || t.alpha_op == kTopDisable ||
+      reads_texture(t.alpha_op, t.alpha_arg1, t.alpha_arg2)) {
+    out[3] = diffuse[3];
+  } else {
+    stage_arg(t.alpha_arg1, diffuse, specular, tfactor, a1);
+    stage_arg(t.alpha_arg2, diffuse, specular, tfactor, a2);
+    out[3] = stage_op(t.alpha_op, a1[3], a2[3], diffuse[3]);
+  }
+  if (s.specular_enable)
+    for (int c = 0; c < 3; ++c) out[c] = saturate(out[c] + specular[c]);
+}
+
+float fixed_function_vertex_fog(const raster::FogState& fog, bool pretransformed, float eye_z,
+                                float eye_distance, float specular_alpha) {
+  if (pretransformed || fog.vertex_mode == raster::FogMode::None) return saturate(specular_alpha);
+  float d = fog.range ? eye_distance : eye_z;
+  return raster::fog_factor(fog.vertex_mode, d, fog.start, fog.end, fog.density);
+}
+
+raster::FogPlan fixed_function_fog_plan(const FixedFunctionState& s,
+                                        const raster::RasterState& state) {
+  return raster::make_fog_plan(state.fog, false, raster::projection_is_affine(s.projection.m));
+}
+
+raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& in,
+                                                   const FixedFunctionState& s,
+                                                   const raster::RasterState& state,
+                                                   const raster::FogPlan& fog,
+                                                   const raster::Viewport& viewport) {
+  raster::ShadedVertices sv;
+  sv.count = in.count;
+  const bool vertex_fog = fog.source == FogSource::Vertex;
+  sv.num_varyings = kFfpFog + (vertex_fog ? 1u : 0u);
+  sv.position.assign(size_t(in.count) * 4, 0.0f);
+  sv.varyings.assign(size_t(in.count) * sv.num_varyings, 0.0f);
+  const scene::Mat4 world_view = s.world * s.view;
+  for (size_t v = 0; v < in.count; ++v) {
+    float* pos = &sv.position[v * 4];
+    float* out = &sv.varyings[v * sv.num_varyings];
+    float eye_z = 0.0f, eye_distance = 0.0f;
+    if (in.pretransformed) {
+      // Screen (x, y, z, RHW) back to clip space: the rasterizer divides by w = 1 / RHW and
+      // maps xs = X + (ndc.x + 1) W / 2, ys = Y + (1 - ndc.y) H / 2 (d3d9-cases conventions).
+      const float* p = &in.position[v * 4];
+      float w = 1.0f / p[3];
+      float ndc_x = (p[0] - float(viewport.x)) * 2.0f / float(viewport.width) - 1.0f;
+      float ndc_y = 1.0f - (p[1] - float(viewport.y)) * 2.0f / float(viewport.height);
+      pos[0] = ndc_x * w;
+      pos[1] = ndc_y * w;
+      pos[2] = p[2] * w;
+      pos[3] = w;
+    } else {
+      const float* p = &in.position[v * 3];
+      scene::Vec4 eye = scene::transform(scene::Vec4{p[0], p[1], p[2], 1.0f}, world_view);
+      scene::Vec4 clip = scene::transform(eye, s.projection);
+      pos[0] = clip.x;
+      pos[1] = clip.y;
+      pos[2] = clip.z;
+      pos[3] = clip.w;
+      eye_z = eye.z;
+      eye_distance = std::sqrt(eye.x * eye.x + eye.y * eye.y + eye.z * eye.z);
+    }
+    for (int c = 0; c < 4; ++c) {
+      out[kFfpDiffuse + uint32_t(c)] = in.diffuse ? saturate(in.diffuse[v * 4 + size_t(c)]) : 1.0f;
+      out[kFfpSpecular + uint32_t(c)] =
+          in.specular ? saturate(in.specular[v * 4 + size_t(c)]) : 0.0f;
+    }
+    if (vertex_fog)
+      out[kFfpFog] = fixed_function_vertex_fog(state.fog, in.pretransformed, eye_z, eye_distance,
+                                               out[kFfpSpecular + 3]);
+  }
+  raster::append_fog_varyings(fog, &sv);  // pixel fog: clip z and w (or w) after the colours
+  return sv;
+}
+
+raster::PixelShader fixed_function_pixel_stage(const FixedFunctionState& s,
+                                               const raster::RasterState& state,
+                                               const raster::FogPlan& fog) {
+  raster::PixelShader ps;
+  const bool flat = state.shade_mode == raster::ShadeMode::Flat;  // colours only; fog stays smooth
+  for (uint32_t i = 0; i < kFfpFog; ++i) {
+    raster::PixelInput in;
+    in.source = flat ? raster::InputSource::Flat : raster::InputSource::Varying;
+    in.varying = uint16_t(i);
+    ps.inputs.push_back(in);
+  }
+  for (int k = 0; k < fog.varyings(); ++k) {
+    raster::PixelInput in;
+    in.varying = uint16_t(kFfpFog + uint32_t(k));
+    ps.inputs.push_back(in);
+  }
+  ps.num_targets = 1;
+  ps.run = [s, fog](raster::PixelBatch& b, unsigned) {
+    const int lanes = b.num_quads * 4;
+    for (int l = 0; l < lanes; ++l) {
+      float diffuse[4], specular[4], out[4];
+      for (int c = 0; c < 4; ++c) {
+        diffuse[c] = b.inputs[size_t(kFfpDiffuse + uint32_t(c)) * kBatchLanes + size_t(l)];
+        specular[c] = b.inputs[size_t(kFfpSpecular + uint32_t(c)) * kBatchLanes + size_t(l)];
+      }
+      fixed_function_pixel(s, diffuse, specular, out);
+      for (int c = 0; c < 4; ++c) b.color[size_t(c) * kBatchLanes + size_t(l)] = out[c];
+    }
+    if (fog.source == FogSource::Off) return;
+    const float* fog_in[2] = {
+        b.inputs + size_t(kFfpFog) * kBatchLanes,
+        fog.varyings() > 1 ? b.inputs + size_t(kFfpFog + 1) * kBatchLanes : nullptr};
+    raster::apply_fog(fog, fog_in, b.color, lanes);
+  };
+  return ps;
+}
+
+bool draw_fixed_function(raster::Pipeline& pipeline, const FixedFunctionDraw& d, fx::SourceLoc loc,
+                         fx::Diagnostics& diags, raster::DrawStats* stats) {
+  if (!check_fixed_function_state(*d.ffp, loc, diags)) return false;
+  const raster::FogPlan fog = fixed_function_fog_plan(*d.ffp, *d.state);
+  raster::ShadedVertices sv =
+      fixed_function_vertex_stage(d.vertices, *d.ffp, *d.state, fog, d.viewport);
+  raster::PixelShader ps = fixed_function_pixel_stage(*d.ffp, *d.state, fog);
+  raster::DrawCall dc;
+  dc.state = d.state;
+  dc.viewport = d.viewport;
+  dc.topology = raster::Topology::TriangleList;
+  dc.indices = d.indices;
+  dc.index_count = d.index_count;
+  dc.vertices = &sv;
+  dc.pixel_shader = &ps;
+  dc.target = d.target;
+  dc.depth_stencil = d.depth_stencil;
+  raster::DrawStats ds = pipeline.draw(dc);
+  if (stats) *stats = ds;
+  return true;
+}
+
+}  // namespace fxr::host

@@ -1,0 +1,121 @@
+// The minimal fixed-function pipeline: what a pass with neither VertexShader nor PixelShader
+// draws (Direct3D 9 with no shaders bound).
+//
+// Vertex stage: POSITION times WorldTransform[0] * ViewTransform * ProjectionTransform (row
+// vectors, D3D's order); Lighting must be FALSE (fixed-function lighting is not implemented:
+// a clear error otherwise), so the vertex diffuse (COLOR0, default opaque white) and specular
+// (COLOR1, default 0) pass through, saturated as D3DCOLORs are. Vertex fog (FogTableMode NONE):
+// FogVertexMode's formula of the eye-space z (or the eye distance with RangeFogEnable), or the
+// specular alpha when FogVertexMode is NONE. Pre-transformed vertices (D3DFVF_XYZRHW) are
+// given in screen space with RHW; they are turned into clip space (w = 1 / RHW, so the
+// rasterizer's divide and viewport map them back to the same screen point) and their vertex
+// fog factor is always the specular alpha (they are not transformed, so there is no eye z).
+//
+// Pixel stage: texture stage 0 (ColorOp/AlphaOp SELECTARG1, SELECTARG2, MODULATE, MODULATE2X,
+// MODULATE4X, ADD, DISABLE; arguments DIFFUSE, CURRENT, TFACTOR, SPECULAR, TEXTURE, with the
+// COMPLEMENT and ALPHAREPLICATE modifiers); stages 1..7 must be DISABLE. No texture can be
+// bound (fixed-function texturing is not implemented: a Texture[i] state is an error); a
+// stage whose operation reads TEXTURE with no texture bound passes CURRENT through, as Wine's
+// wined3d does for unbound stages (so the default stage 0, MODULATE of TEXTURE and CURRENT,
+// gives the diffuse colour). Then SpecularEnable adds the specular RGB, then fog (raster/fog.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fx/effect.h"
+#include "raster/fog.h"
+#include "raster/pipeline.h"
+#include "scene/d3dx_math.h"
+
+namespace fxr::host {
+
+struct TextureStage {
+  uint32_t color_op = 1, color_arg1 = 2, color_arg2 = 1;  // D3DTOP / D3DTA values
+  uint32_t alpha_op = 1, alpha_arg1 = 2, alpha_arg2 = 1;
+};
+
+// The fixed-function device state. Like RasterState it persists from pass to pass of a
+// technique. The transforms start as the host's (the draw item's world, the camera's view and
+// projection: what an application would have set with SetTransform) and effect states
+// override them.
+struct FixedFunctionState {
+  scene::Mat4 world = scene::Mat4::identity();
+  scene::Mat4 view = scene::Mat4::identity();
+  scene::Mat4 projection = scene::Mat4::identity();
+  bool projection_set = false;  // ProjectionTransform was set by an effect state
+  bool lighting = true;         // D3D9's default; the fixed-function path needs FALSE
+  bool specular_enable = false;
+  uint32_t texture_factor = 0xffffffff;  // D3DRS_TEXTUREFACTOR
+  TextureStage stages[8];
+  const fx::StateValue* bound_texture = nullptr;  // the first Texture[i] state seen (an error)
+  FixedFunctionState() {
+    stages[0].color_op = 4;  // MODULATE
+    stages[0].alpha_op = 2;  // SELECTARG1
+  }
+};
+
+// The fixed-function states of `pass` applied on top of `s`.
+void apply_fixed_function_states(const fx::PassModel& pass, FixedFunctionState* s);
+
+// Vertices as the fixed-function vertex stage reads them. Untransformed: `position` has 3
+// floats per vertex (x y z). Pre-transformed: 4 (screen x, y, z, RHW). Colours have 4 floats
+// per vertex (r g b a in [0, 1]) or are null (defaults: diffuse 1 1 1 1, specular 0 0 0 0).
+struct FixedFunctionVertices {
+  uint32_t count = 0;
+  const float* position = nullptr;
+  bool pretransformed = false;
+  const float* diffuse = nullptr;
+  const float* specular = nullptr;
+};
+
+// Layout of the fixed-function stage's varyings: diffuse r g b a, specular r g b a, then the
+// fog varyings (fog_first; raster/fog.h says how many).
+inline constexpr uint32_t kFfpDiffuse = 0, kFfpSpecular = 4, kFfpFog = 8;
+
+// The per-vertex fog factor of the fixed-function vertex stage (fog.h's Vertex source): eye_z
+// the eye-space z, eye_distance the eye-space length, specular_alpha the vertex's.
+float fixed_function_vertex_fog(const raster::FogState& fog, bool pretransformed, float eye_z,
+                                float eye_distance, float specular_alpha);
+
+// The fixed-function vertex stage: clip-space positions and the varyings above.
+raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& in,
+                                                   const FixedFunctionState& s,
+                                                   const raster::RasterState& state,
+                                                   const raster::FogPlan& fog,
+                                                   const raster::Viewport& viewport);
+
+// Checks that the state is one this path implements; false with an E9005 error at `loc`.
+bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
+                                fx::Diagnostics& diags);
+
+// Texture stage 0 and the specular add over one pixel (stage arithmetic as D3D9 defines it,
+// every stage result saturated): diffuse and specular in, colour out (before fog).
+void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
+                          const float specular[4], float out[4]);
+
+// The fixed-function pixel stage as a pixel shader for the rasterizer, fog included.
+raster::PixelShader fixed_function_pixel_stage(const FixedFunctionState& s,
+                                               const raster::RasterState& state,
+                                               const raster::FogPlan& fog);
+
+// The fog plan of a fixed-function draw: pixel fog from w when the projection is not affine.
+raster::FogPlan fixed_function_fog_plan(const FixedFunctionState& s,
+                                        const raster::RasterState& state);
+
+// A whole fixed-function draw (triangle list) through `pipeline`. False (and E9005 in
+// `diags`) when the state needs something this path does not implement.
+struct FixedFunctionDraw {
+  const FixedFunctionState* ffp = nullptr;
+  const raster::RasterState* state = nullptr;
+  FixedFunctionVertices vertices;
+  const uint32_t* indices = nullptr;  // null: non-indexed
+  uint32_t index_count = 0;
+  raster::Viewport viewport;
+  raster::RenderTarget* target = nullptr;
+  raster::DepthStencil* depth_stencil = nullptr;
+};
+bool draw_fixed_function(raster::Pipeline& pipeline, const FixedFunctionDraw& d, fx::SourceLoc loc,
+                         fx::Diagnostics& diags, raster::DrawStats* stats);
+
+}  // namespace fxr::host
