@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "api/api_internal.h"
 #include "fxr/fxr.h"
 #include "host/fixed_function.h"
 #include "raster/fog.h"
@@ -466,6 +467,80 @@ technique Fixed { pass { COMMON Lighting = FALSE; FogVertexMode = LINEAR; FogSta
                          fxr::Simd::Avx512}) {
     if (!fxr::simd_supported(simd)) continue;
     EXPECT_TRUE(render(2, 16, simd) == first) << fxr::simd_name(simd);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// What the fixed-function path does not implement is an error naming it, never a wrong image.
+TEST(FixedFunction, UnimplementedStatesAreClearErrors) {
+  const char* kEffect = R"(
+texture Tex;
+float4 VS(float4 p : POSITION) : POSITION { return p; }
+float4 PS() : COLOR { return 1; }
+technique Textured { pass { Lighting = FALSE; Texture[0] = <Tex>; } }
+technique Stage1 { pass { Lighting = FALSE; ColorOp[1] = MODULATE; } }
+technique Lerp { pass { Lighting = FALSE; ColorOp[0] = LERP; } }
+technique VertexOnly { pass { VertexShader = compile vs_2_0 VS(); } }
+technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
+  VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
+)";
+  auto e = fxr::Effect::from_string("ffp_errors.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  fxr::RenderOptions o;
+  o.width = 8;
+  o.height = 8;
+  fxr::Camera cam;
+  const fxr::Mesh m = quad(-1, -1, 1, 1, 0.5f, {1, 0, 0, 1}, {0, 0, 0, 1});
+  const std::pair<const char*, const char*> cases[] = {
+      {"Textured", "fixed-function texturing is not implemented"},
+      {"Stage1", "fixed-function texture stage 1 is not implemented"},
+      {"Lerp", "fixed-function texture operation 26 on stage 0 is not implemented"},
+      {"VertexOnly", "mixing a shader with the fixed-function pipeline is not implemented"},
+  };
+  for (auto [tech, message] : cases) {
+    auto r = fxr::Renderer::create(o);
+    ASSERT_TRUE(r);
+    fxr::Status s = r->draw(e.value(), tech, m, fxr::identity(), cam);
+    EXPECT_FALSE(s) << tech;
+    EXPECT_NE(s.text.find(message), std::string::npos) << tech << ": " << s.text;
+  }
+  o.precision = fxr::Precision::DoubleReference;
+  auto r = fxr::Renderer::create(o);
+  ASSERT_TRUE(r);
+  fxr::Status s = r->draw(e.value(), "Fogged", m, fxr::identity(), cam);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.text.find("the double-precision reference has no fog stage"), std::string::npos)
+      << s.text;
+}
+
+}  // namespace
+
+namespace {
+
+// The FOG varying costs nothing when vertex fog is not used: the vertex shader is compiled
+// without its FOG output (so it is neither computed nor interpolated) unless vertex fog needs it.
+TEST(Fog, FogOutputKeptOnlyForVertexFog) {
+  auto e = fxr::Effect::from_string("shader_fog.fx", kShaderFog);
+  ASSERT_TRUE(e) << e.status().text;
+  fxr::RenderOptions o;
+  o.width = 8;
+  o.height = 8;
+  const fxr::Mesh m = quad(-1, -1, 1, 1, 0.5f, {1, 0, 0, 1}, {0, 0, 0, 1});
+  fxr::Camera cam;
+  for (auto [tech, kept] : {std::pair{"Off", false}, std::pair{"VertexFog", true},
+                            std::pair{"TableLinear", false}, std::pair{"SM3", false}}) {
+    auto r = fxr::Renderer::create(o);
+    ASSERT_TRUE(r);
+    fxr::Status s = r->draw(e.value(), tech, m, fxr::identity(), cam);
+    ASSERT_TRUE(s) << s.text;
+    const fxr::fx::LoweredShader* vs = r->impl()->renderer->last_vertex_shader();
+    ASSERT_NE(vs, nullptr);
+    bool has_fog = false;
+    for (const fxr::fx::ShaderSignatureEntry& out : vs->outputs) has_fog |= out.semantic == "FOG0";
+    EXPECT_EQ(has_fog, kept) << tech;
   }
 }
 

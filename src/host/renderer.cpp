@@ -305,7 +305,9 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     diags.error("E9005", pass.loc, "pass '" + pass.name + "' uses fog; the double-precision reference has no fog stage");
     return false;
   }
-  std::vector<std::string> needed;
+  // POSITION0 is always kept; naming it keeps the list non-empty (empty means "keep all"),
+  // so a pixel shader that reads nothing drops every other output.
+  std::vector<std::string> needed = {"POSITION0"};
   for (const fx::ShaderSignatureEntry& e : ps->inputs) needed.push_back(e.semantic);
   if (fog.source == raster::FogSource::Vertex) needed.push_back("FOG0");
   const fx::LoweredShader* vs = compile(effect, pass.vertex_shader, needed, diags);
