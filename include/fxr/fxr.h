@@ -160,7 +160,7 @@ class Effect {
 // Vertex data by semantic: each stream holds `components` floats per vertex; absent streams
 // read as D3D9's default (0, 0, 0, 1).
 struct VertexStream {
-  std::string semantic;  // POSITION0, NORMAL0, TEXCOORD0, TANGENT0, BINORMAL0, COLOR0, ...
+  std::string semantic;  // POSITION0, NORMAL0, TEXCOORD0/1, TANGENT0, BINORMAL0, COLOR0/1
   int components = 3;
   std::vector<float> data;
 };
