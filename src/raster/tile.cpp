@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "raster/interpolate.h"
 #include "raster/trace.h"
 
 namespace fxr::raster {
@@ -40,7 +41,10 @@ class TileRasterizer {
   void begin_triangle(const TriangleSetup& t, const TriangleBatch& batch);
   void block(int x0, int y0, int x1, int y1, bool full);
   void line(int x0, int y0, int x1, int y1);
+  void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
+  void finish_run();
+  int compact_run(int first, int end);
   uint64_t traced_merge(const MergeBatch& m, uint64_t shader_live);
 
   const TileContext& ctx_;
@@ -48,6 +52,7 @@ class TileRasterizer {
   unsigned worker_;
   TileScratch& s_;
   const TriangleSetup* t_ = nullptr;
+  int run_first_ = 0;  // the batch's quads from here on are t_'s and not yet interpolated
 };
 
 void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch& batch) {
@@ -69,80 +74,97 @@ void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch&
       case InputSource::Flat:
         if (has) a = vf[in.varying];
         break;
-      case InputSource::VFace: a = t.front ? 1.0f : -1.0f; break;
-      case InputSource::Constant: a = in.constant; break;
+      case InputSource::VFace:
+        a = t.front ? 1.0f : -1.0f;
+        break;
+      case InputSource::Constant:
+        a = in.constant;
+        break;
       case InputSource::VPosX:
-      case InputSource::VPosY: break;
+      case InputSource::VPosY:
+        break;
     }
     s_.a0[i] = a, s_.d1[i] = d1, s_.d2[i] = d2;
   }
 }
 
+// Quads are only recorded here; their depth, the early depth test and the inputs are
+// computed a run of quads at a time (finish_run).
 void TileRasterizer::emit(int qx, int qy, unsigned mask) {
-  const TriangleSetup& t = *t_;
   const int q = s_.num_quads;
-  float dx[4], dy[4];
-  for (int l = 0; l < 4; ++l) {
-    dx[l] = static_cast<float>((qx + (l & 1)) * kSubpixelOne - t.x0);
-    dy[l] = static_cast<float>((qy + (l >> 1)) * kSubpixelOne - t.y0);
-  }
-  if (ctx_.need_z) {
-    float* z = s_.z + 4 * q;
-    uint32_t* zq = s_.zq + 4 * q;
-    for (int l = 0; l < 4; ++l) {
-      float l1 = t.l1x * dx[l] + t.l1y * dy[l];
-      float l2 = t.l2x * dx[l] + t.l2y * dy[l];
-      z[l] = ((t.z0 + l1 * t.dz1) + l2 * t.dz2) + t.depth_offset;
-    }
-    stored_depth4(ctx_.om, z, zq);
-    if (ctx_.om.early_depth) {
-      DepthStencil& ds = *ctx_.om.depth_stencil;
-      uint32_t* row0 = ds.depth.data() + static_cast<size_t>(qy) * static_cast<size_t>(ds.width) +
-                       static_cast<size_t>(qx);
-      uint32_t* const rows[2] = {row0, qy + 1 < ds.height ? row0 + ds.width : row0};  // row 1 unused then
-      mask = ctx_.om.depth_quad(rows, zq, mask, false);
-      if (mask == 0) return;
-    }
-  }
-  float b1[4] = {}, b2[4] = {};
-  if (ctx_.need_barycentrics) {
-    for (int l = 0; l < 4; ++l) {
-      float f1 = t.p1x * dx[l] + t.p1y * dy[l];
-      float f2 = t.p2x * dx[l] + t.p2y * dy[l];
-      float r = 1.0f / (t.q0 + (t.qx * dx[l] + t.qy * dy[l]));
-      b1[l] = f1 * r;
-      b2[l] = f2 * r;
-    }
-  }
-  const size_t n = ps_.inputs.size();
-  for (size_t i = 0; i < n; ++i) {
-    float* out = s_.inputs.data() + i * kBatchLanes + 4 * q;
-    switch (ps_.inputs[i].source) {
-      case InputSource::VPosX:
-        for (int l = 0; l < 4; ++l) out[l] = static_cast<float>(qx + (l & 1));
-        break;
-      case InputSource::VPosY:
-        for (int l = 0; l < 4; ++l) out[l] = static_cast<float>(qy + (l >> 1));
-        break;
-      case InputSource::Varying: {
-        const float a = s_.a0[i], d1 = s_.d1[i], d2 = s_.d2[i];
-        for (int l = 0; l < 4; ++l) out[l] = (a + b1[l] * d1) + b2[l] * d2;
-        break;
-      }
-      default:
-        for (int l = 0; l < 4; ++l) out[l] = s_.a0[i];
-        break;
-    }
-  }
   s_.quad_x[q] = qx;
   s_.quad_y[q] = qy;
-  s_.quad_front[q] = t.front;
+  s_.quad_front[q] = t_->front;
   s_.quad_triangle[q] = t_;
   s_.live |= uint64_t{mask} << (4 * q);
-  if (++s_.num_quads == kBatchQuads) flush();
+  if (++s_.num_quads < kBatchQuads) return;
+  finish_run();
+  if (s_.num_quads == kBatchQuads) flush();  // else early depth rejected some: keep filling
+}
+
+// The quads t_ added since the last run, while a0/d1/d2 still hold t_'s: depth, early depth
+// test (a quad with no lane left is dropped from the batch, so it is never shaded), inputs.
+// Deferring the early test to here sees the same depth buffer as testing in emit would: no
+// batch is merged in between.
+void TileRasterizer::finish_run() {
+  if (run_first_ == s_.num_quads) return;
+  const interp::Isa isa = ctx_.om.isa;
+  QuadRun run;
+  run.triangle = t_;
+  run.quad_x = s_.quad_x;
+  run.quad_y = s_.quad_y;
+  run.first = run_first_;
+  run.end = s_.num_quads;
+  if (ctx_.need_z) {
+    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
+    if (ctx_.om.early_depth) {
+      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
+      run.end = compact_run(run.first, run.end);
+      s_.num_quads = run.end;
+    }
+  }
+  run.inputs = ps_.inputs.data();
+  run.num_inputs = ps_.inputs.size();
+  run.a0 = s_.a0.data();
+  run.d1 = s_.d1.data();
+  run.d2 = s_.d2.data();
+  run.need_barycentrics = ctx_.need_barycentrics;
+  run.out = s_.inputs.data();
+  if (run.end > run.first) interpolate_quads(isa, run);
+  run_first_ = s_.num_quads;
+}
+
+// Removes the quads of [first, end) without live lanes, keeping the others' order; returns
+// the new end.
+int TileRasterizer::compact_run(int first, int end) {
+  const uint64_t live = s_.live;
+  int to = first;
+  for (int q = first; q < end; ++q) {
+    const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+    if (m == 0) continue;
+    if (to != q) {
+      s_.quad_x[to] = s_.quad_x[q];
+      s_.quad_y[to] = s_.quad_y[q];
+      s_.quad_front[to] = s_.quad_front[q];
+      s_.quad_triangle[to] = s_.quad_triangle[q];
+      for (int i = 0; i < 4; ++i) {
+        s_.z[4 * to + i] = s_.z[4 * q + i];
+        s_.zq[4 * to + i] = s_.zq[4 * q + i];
+      }
+      s_.live = (s_.live & ~(uint64_t{0xf} << (4 * to))) | uint64_t{m} << (4 * to);
+    }
+    ++to;
+  }
+  if (to < end) {  // the lanes past the new end hold no quad
+    const int lanes = 4 * to;
+    s_.live &= lanes == 64 ? ~uint64_t{0} : (uint64_t{1} << lanes) - 1;
+  }
+  return to;
 }
 
 void TileRasterizer::flush() {
+  finish_run();
+  run_first_ = 0;
   const int nq = s_.num_quads;
   if (nq == 0) return;
   PixelBatch b;
@@ -207,7 +229,8 @@ void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
       int64_t c1 = (e[0] + ex[0]) | (e[1] + ex[1]) | (e[2] + ex[2]);
       int64_t c2 = (e[0] + ey[0]) | (e[1] + ey[1]) | (e[2] + ey[2]);
       int64_t c3 = (e[0] + ex[0] + ey[0]) | (e[1] + ex[1] + ey[1]) | (e[2] + ex[2] + ey[2]);
-      unsigned m = (c0 >= 0 ? 1u : 0u) | (c1 >= 0 ? 2u : 0u) | (c2 >= 0 ? 4u : 0u) | (c3 >= 0 ? 8u : 0u);
+      unsigned m =
+          (c0 >= 0 ? 1u : 0u) | (c1 >= 0 ? 2u : 0u) | (c2 >= 0 ? 4u : 0u) | (c3 >= 0 ? 8u : 0u);
       m &= rect_mask(qx, qy, x0, x1, y0, y1);
       if (m) emit(qx, qy, m);
       for (int k = 0; k < 3; ++k) e[k] += 2 * ex[k];
@@ -231,7 +254,9 @@ void TileRasterizer::line(int x0, int y0, int x1, int y1) {
       lit[k] = lit[k] && minor[k] >= mlo && minor[k] <= mhi;
     }
     // Lane of major offset k and minor pixel n: x-major (k, n & 1), y-major (n & 1, k).
-    auto bit = [&](int k, int n) { return t.x_major ? 1u << (k + 2 * (n & 1)) : 1u << ((n & 1) + 2 * k); };
+    auto bit = [&](int k, int n) {
+      return t.x_major ? 1u << (k + 2 * (n & 1)) : 1u << ((n & 1) + 2 * k);
+    };
     auto quad = [&](int n, unsigned mask) {
       if (t.x_major) {
         emit(m, n & ~1, mask);
@@ -249,19 +274,24 @@ void TileRasterizer::line(int x0, int y0, int x1, int y1) {
   }
 }
 
-void TileRasterizer::triangle(const TriangleSetup& t, const TriangleBatch& batch, const Rect& tile) {
+void TileRasterizer::triangle(const TriangleSetup& t, const TriangleBatch& batch,
+                              const Rect& tile) {
   const int x0 = std::max(t.min_x, tile.left), x1 = std::min(t.max_x, tile.right - 1);
   const int y0 = std::max(t.min_y, tile.top), y1 = std::min(t.max_y, tile.bottom - 1);
   if (x0 > x1 || y0 > y1) return;
   begin_triangle(t, batch);
   if (t.kind == PrimitiveKind::Point) {
     emit(x0 & ~1, y0 & ~1, 1u << ((x0 & 1) + 2 * (y0 & 1)));
-    return;
-  }
-  if (t.kind == PrimitiveKind::Line) {
+  } else if (t.kind == PrimitiveKind::Line) {
     line(x0, y0, x1, y1);
-    return;
+  } else {
+    cover(x0, y0, x1, y1);
   }
+  finish_run();
+}
+
+void TileRasterizer::cover(int x0, int y0, int x1, int y1) {
+  const TriangleSetup& t = *t_;
   constexpr int kBlock = 8;
   for (int by = y0 & ~(kBlock - 1); by <= y1; by += kBlock) {
     const int by0 = std::max(by, y0), by1 = std::min(by + kBlock - 1, y1);
@@ -298,9 +328,11 @@ void prefetch_tile(const TileContext& ctx, const Rect& rect) {
   for (int y = rect.top; y < y1; ++y) {
     const size_t row = static_cast<size_t>(y) * static_cast<size_t>(rt.width);
     const uint8_t* c = color + (row + static_cast<size_t>(x0)) * bpp;
-    for (size_t b = 0; b < static_cast<size_t>(x1 - x0) * bpp; b += 64) __builtin_prefetch(c + b, 1, 3);
+    for (size_t b = 0; b < static_cast<size_t>(x1 - x0) * bpp; b += 64)
+      __builtin_prefetch(c + b, 1, 3);
     if (ds && y < ds->height && x0 < ds->width) {
-      const size_t drow = static_cast<size_t>(y) * static_cast<size_t>(ds->width) + static_cast<size_t>(x0);
+      const size_t drow =
+          static_cast<size_t>(y) * static_cast<size_t>(ds->width) + static_cast<size_t>(x0);
       const int n = std::min(x1, ds->width) - x0;
       const uint8_t* d = reinterpret_cast<const uint8_t*>(ds->depth.data() + drow);
       for (size_t b = 0; b < static_cast<size_t>(n) * 4; b += 64) __builtin_prefetch(d + b, 1, 3);
@@ -315,7 +347,8 @@ void rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScrat
   TileRasterizer r(ctx, worker, scratch);
   const Rect rect = ctx.grid.tile_rect(tile);
   bool any = false;
-  for (size_t c = 0; c < ctx.num_chunks && !any; ++c) any = !ctx.chunks[c].tiles[static_cast<size_t>(tile)].empty();
+  for (size_t c = 0; c < ctx.num_chunks && !any; ++c)
+    any = !ctx.chunks[c].tiles[static_cast<size_t>(tile)].empty();
   if (!any) return;
   prefetch_tile(ctx, rect);
   for (size_t c = 0; c < ctx.num_chunks; ++c) {

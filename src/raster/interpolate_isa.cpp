@@ -1,0 +1,176 @@
+// interpolate_quads compiled once per ISA (CMake defines FXR_ISA to the namespace): the
+// expressions of interpolate_quads_scalar (interpolate.cpp) evaluated lane by lane over the
+// whole run in structure-of-arrays form, one loop per quantity, so each loop vectorizes.
+#include <bit>
+#include <cstdint>
+#include <cstring>
+
+#include "raster/formats.h"
+#include "raster/interpolate.h"
+
+#ifndef FXR_ISA
+#error "interpolate_isa.cpp is compiled per ISA with FXR_ISA defined"
+#endif
+
+namespace fxr::raster::FXR_ISA {
+
+namespace {
+
+// Pixel coordinates of the lanes of quads [first, end).
+void lane_pixels(const QuadRun& run, int32_t* px, int32_t* py) {
+  for (int q = run.first; q < run.end; ++q) {
+    const int qx = run.quad_x[q], qy = run.quad_y[q];
+    px[4 * q] = qx, px[4 * q + 1] = qx + 1, px[4 * q + 2] = qx, px[4 * q + 3] = qx + 1;
+    py[4 * q] = qy, py[4 * q + 1] = qy, py[4 * q + 2] = qy + 1, py[4 * q + 3] = qy + 1;
+  }
+}
+
+// Bits l of lanes [lo, hi) where pass(zq[l], stored[l]) (compared as the format stores them).
+template <typename Pred>
+uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int hi, bool d32f,
+                         Pred pass) {
+  uint64_t bits = 0;
+  if (d32f) {
+    for (int l = lo; l < hi; ++l) {
+      bits |= uint64_t{pass(std::bit_cast<float>(zq[l]), std::bit_cast<float>(stored[l]))} << l;
+    }
+  } else {
+    for (int l = lo; l < hi; ++l) bits |= uint64_t{pass(zq[l], stored[l])} << l;
+  }
+  return bits;
+}
+
+}  // namespace
+
+void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq) {
+  const TriangleSetup& t = *run.triangle;
+  const int lo = 4 * run.first, hi = 4 * run.end;
+  alignas(64) int32_t px[kBatchLanes], py[kBatchLanes];
+  lane_pixels(run, px, py);
+  const int32_t x0 = t.x0, y0 = t.y0;
+  const float l1x = t.l1x, l1y = t.l1y, l2x = t.l2x, l2y = t.l2y;
+  const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2, offset = t.depth_offset;
+  for (int l = lo; l < hi; ++l) {
+    float dx = static_cast<float>(px[l] * kSubpixelOne - x0);
+    float dy = static_cast<float>(py[l] * kSubpixelOne - y0);
+    float l1 = l1x * dx + l1y * dy;
+    float l2 = l2x * dx + l2y * dy;
+    z[l] = ((z0 + l1 * dz1) + l2 * dz2) + offset;
+  }
+  const float min_z = om.min_z, max_z = om.max_z;
+  if (om.depth_stencil->format == DepthFormat::D32F) {  // stored_depth4's expressions
+    for (int l = lo; l < hi; ++l) {
+      float c = z[l] > min_z ? z[l] : min_z;
+      c = c < max_z ? c : max_z;
+      zq[l] = std::bit_cast<uint32_t>(c);
+    }
+    return;
+  }
+  for (int l = lo; l < hi; ++l) {
+    float c = z[l] > min_z ? z[l] : min_z;
+    c = c < max_z ? c : max_z;
+    c = c > 0.0f ? c : 0.0f;
+    c = c < 1.0f ? c : 1.0f;
+    double d = static_cast<double>(c) * static_cast<double>(kD24Max) + 0.5;
+    zq[l] = static_cast<uint32_t>(static_cast<int32_t>(d));
+  }
+}
+
+void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y, int first,
+                      int end, const uint32_t* zq, uint64_t* live) {
+  const DepthStencil& ds = *om.depth_stencil;
+  alignas(64) uint32_t stored[kBatchLanes];
+  for (int q = first; q < end; ++q) {  // the buffer's values of the live lanes (others 0)
+    const unsigned mask = static_cast<unsigned>(*live >> (4 * q)) & 0xfu;
+    const uint32_t* row0 = ds.depth.data() +
+                           static_cast<size_t>(quad_y[q]) * static_cast<size_t>(ds.width) +
+                           static_cast<size_t>(quad_x[q]);
+    if (mask == 0xfu && quad_x[q] + 1 < ds.width && quad_y[q] + 1 < ds.height) {
+      std::memcpy(stored + 4 * q, row0, 8);
+      std::memcpy(stored + 4 * q + 2, row0 + ds.width, 8);
+      continue;
+    }
+    for (int i = 0; i < 4; ++i) {
+      stored[4 * q + i] = mask >> i & 1u ? row0[(i >> 1) * ds.width + (i & 1)] : 0u;
+    }
+  }
+  const int lo = 4 * first, hi = 4 * end;
+  const bool d32f = ds.format == DepthFormat::D32F;
+  uint64_t pass = ~uint64_t{0};
+  switch (om.depth_func) {
+    case Cmp::Never:
+      pass = 0;
+      break;
+    case Cmp::Less:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a < b; });
+      break;
+    case Cmp::Equal:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a == b; });
+      break;
+    case Cmp::LessEqual:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a <= b; });
+      break;
+    case Cmp::Greater:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a > b; });
+      break;
+    case Cmp::NotEqual:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a != b; });
+      break;
+    case Cmp::GreaterEqual:
+      pass = depth_pass_bits(zq, stored, lo, hi, d32f, [](auto a, auto b) { return a >= b; });
+      break;
+    case Cmp::Always:
+      break;
+  }
+  const uint64_t run_bits = (hi - lo == 64 ? ~uint64_t{0} : ((uint64_t{1} << (hi - lo)) - 1)) << lo;
+  *live &= pass | ~run_bits;
+}
+
+void interpolate_quads(const QuadRun& run) {
+  const TriangleSetup& t = *run.triangle;
+  const int lo = 4 * run.first, hi = 4 * run.end;
+  alignas(64) int32_t px[kBatchLanes], py[kBatchLanes];
+  alignas(64) float dx[kBatchLanes], dy[kBatchLanes], b1[kBatchLanes], b2[kBatchLanes];
+  lane_pixels(run, px, py);
+  for (size_t i = 0; i < run.num_inputs; ++i) {
+    float* out = run.out + i * kBatchLanes;
+    switch (run.inputs[i].source) {
+      case InputSource::VPosX:
+        for (int l = lo; l < hi; ++l) out[l] = static_cast<float>(px[l]);
+        break;
+      case InputSource::VPosY:
+        for (int l = lo; l < hi; ++l) out[l] = static_cast<float>(py[l]);
+        break;
+      case InputSource::Varying:
+        break;  // below, once the barycentrics are known
+      default: {
+        const float a = run.a0[i];
+        for (int l = lo; l < hi; ++l) out[l] = a;
+        break;
+      }
+    }
+  }
+  if (!run.need_barycentrics) return;
+  const int32_t x0 = t.x0, y0 = t.y0;
+  for (int l = lo; l < hi; ++l) {
+    dx[l] = static_cast<float>(px[l] * kSubpixelOne - x0);
+    dy[l] = static_cast<float>(py[l] * kSubpixelOne - y0);
+  }
+  const float p1x = t.p1x, p1y = t.p1y, p2x = t.p2x, p2y = t.p2y;
+  const float q0 = t.q0, qx = t.qx, qy = t.qy;
+  for (int l = lo; l < hi; ++l) {
+    float f1 = p1x * dx[l] + p1y * dy[l];
+    float f2 = p2x * dx[l] + p2y * dy[l];
+    float r = 1.0f / (q0 + (qx * dx[l] + qy * dy[l]));
+    b1[l] = f1 * r;
+    b2[l] = f2 * r;
+  }
+  for (size_t i = 0; i < run.num_inputs; ++i) {
+    if (run.inputs[i].source != InputSource::Varying) continue;
+    float* out = run.out + i * kBatchLanes;
+    const float a = run.a0[i], d1 = run.d1[i], d2 = run.d2[i];
+    for (int l = lo; l < hi; ++l) out[l] = (a + b1[l] * d1) + b2[l] * d2;
+  }
+}
+
+}  // namespace fxr::raster::FXR_ISA
