@@ -376,8 +376,57 @@ TEST(FixedFunction, TextureStageZeroAndSpecularAdd) {
       fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));  // Lighting TRUE
   s.lighting = false;
   EXPECT_TRUE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
-  s.stages[1].color_op = 4;
+  s.stages[1].color_op = 4;  // MODULATE of TEXTURE (unbound: the stage passes CURRENT) is fine
+  EXPECT_TRUE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
+  s.stages[1].color_op = 24;  // DOTPRODUCT3
   EXPECT_FALSE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
+  s.stages[1].color_op = 1;  // DISABLE: stages from 1 on are off, whatever they hold
+  s.stages[2].color_op = 24;
+  EXPECT_TRUE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
+}
+
+// Later stages read CURRENT, the previous stage's result; arg0 feeds MULTIPLYADD and LERP.
+TEST(FixedFunction, StagesChainThroughCurrent) {
+  fxr::host::FixedFunctionState s;
+  s.lighting = false;
+  s.texture_factor = 0x80404040;
+  const float diffuse[4] = {0.25f, 0.5f, 0.75f, 1.0f}, specular[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+  s.stages[0] = {7, 1, 0, 4,
+                 2, 1, 0, 4};  // colour ADD(DIFFUSE, SPECULAR), alpha SELECTARG1(DIFFUSE)
+  s.stages[1] = {4, 1, 1, 3, 4, 1, 1, 3};  // MODULATE(CURRENT, TFACTOR), both
+  s.stages[2] = {26, 4, 1, 0,
+                 25, 4, 1, 3};  // colour LERP(SPECULAR; CURRENT, DIFFUSE), alpha MULTIPLYADD
+  float out[4];
+  fxr::host::fixed_function_pixel(s, diffuse, specular, out);
+  const float t = 0x40 / 255.0f, ta = 0x80 / 255.0f;
+  const float stage1[4] = {0.75f * t, 1.0f * t, 1.0f * t, 1.0f * ta};
+  EXPECT_EQ(out[0], 0.5f * stage1[0] + 0.5f * diffuse[0]);
+  EXPECT_EQ(out[1], 0.5f * stage1[1] + 0.5f * diffuse[1]);
+  EXPECT_EQ(out[2], 0.5f * stage1[2] + 0.5f * diffuse[2]);
+  EXPECT_EQ(out[3], 0.5f + stage1[3] * ta);
+}
+
+// Case 19's fixed-function variant (test_color_clamping): diffuse + specular (saturated), then
+// times TFACTOR 0x40 on stage 1: 0x404040.
+TEST(D3D9Cases, ColorClampingFixedFunctionVariant) {
+  const char* kEffect = R"(
+technique T { pass { Lighting = FALSE; CullMode = NONE; ZEnable = FALSE; TextureFactor = 0x40404040;
+  ColorOp[0] = ADD; ColorArg1[0] = DIFFUSE; ColorArg2[0] = SPECULAR;
+  ColorOp[1] = MODULATE; ColorArg1[1] = CURRENT; ColorArg2[1] = TFACTOR; } }
+)";
+  auto e = fxr::Effect::from_string("color_clamping_ffp.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  fxr::RenderOptions o;
+  o.width = 64;
+  o.height = 48;
+  auto r = fxr::Renderer::create(o);
+  ASSERT_TRUE(r);
+  fxr::Camera cam;
+  fxr::Status st = r->draw(e.value(), "T", quad(-1, -1, 1, 1, 0.1f, {1, 1, 1, 1}, {1, 1, 1, 1}),
+                           fxr::identity(), cam);
+  ASSERT_TRUE(st) << st.text;
+  const std::vector<uint8_t> px = r->rgba8();
+  EXPECT_TRUE(within(rgb_at(px, 64, 32, 24), 0x404040u, 1)) << std::hex << rgb_at(px, 64, 32, 24);
 }
 
 // A fixed-function pass with transforms from effect states, vertex fog EXP and a non-identity
@@ -481,8 +530,8 @@ texture Tex;
 float4 VS(float4 p : POSITION) : POSITION { return p; }
 float4 PS() : COLOR { return 1; }
 technique Textured { pass { Lighting = FALSE; Texture[0] = <Tex>; } }
-technique Stage1 { pass { Lighting = FALSE; ColorOp[1] = MODULATE; } }
-technique Lerp { pass { Lighting = FALSE; ColorOp[0] = LERP; } }
+technique Stage1 { pass { Lighting = FALSE; ColorOp[1] = DOTPRODUCT3; } }
+technique Bump { pass { Lighting = FALSE; ColorOp[0] = BUMPENVMAP; } }
 technique VertexOnly { pass { VertexShader = compile vs_2_0 VS(); } }
 technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
   VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
@@ -496,8 +545,8 @@ technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
   const fxr::Mesh m = quad(-1, -1, 1, 1, 0.5f, {1, 0, 0, 1}, {0, 0, 0, 1});
   const std::pair<const char*, const char*> cases[] = {
       {"Textured", "fixed-function texturing is not implemented"},
-      {"Stage1", "fixed-function texture stage 1 is not implemented"},
-      {"Lerp", "fixed-function texture operation 26 on stage 0 is not implemented"},
+      {"Stage1", "fixed-function texture operation 24 on stage 1 is not implemented"},
+      {"Bump", "fixed-function texture operation 22 on stage 0 is not implemented"},
       {"VertexOnly", "mixing a shader with the fixed-function pipeline is not implemented"},
   };
   for (auto [tech, message] : cases) {

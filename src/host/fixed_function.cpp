@@ -21,6 +21,19 @@ enum : uint32_t {
   kTopModulate2x = 5,
   kTopModulate4x = 6,
   kTopAdd = 7,
+  kTopAddSigned = 8,
+  kTopAddSigned2x = 9,
+  kTopSubtract = 10,
+  kTopAddSmooth = 11,
+  kTopBlendDiffuseAlpha = 12,
+  kTopBlendFactorAlpha = 14,
+  kTopBlendCurrentAlpha = 16,
+  kTopModulateAlphaAddColor = 18,
+  kTopModulateColorAddAlpha = 19,
+  kTopModulateInvAlphaAddColor = 20,
+  kTopModulateInvColorAddAlpha = 21,
+  kTopMultiplyAdd = 25,
+  kTopLerp = 26,
 };
 enum : uint32_t {
   kTaDiffuse = 0,
@@ -47,8 +60,32 @@ scene::Mat4 matrix_of(const fx::StateValue& sv) {
   return m;
 }
 
-bool op_supported(uint32_t op) {
-  return op >= kTopDisable && op <= kTopAdd;
+// The four "colour only" operations combine a colour with an alpha: not alpha operations.
+bool colour_only(uint32_t op) {
+  return op >= kTopModulateAlphaAddColor && op <= kTopModulateInvColorAddAlpha;
+}
+bool op_supported(uint32_t op, bool alpha) {
+  switch (op) {
+    case kTopDisable:
+    case kTopSelectArg1:
+    case kTopSelectArg2:
+    case kTopModulate:
+    case kTopModulate2x:
+    case kTopModulate4x:
+    case kTopAdd:
+    case kTopAddSigned:
+    case kTopAddSigned2x:
+    case kTopSubtract:
+    case kTopAddSmooth:
+    case kTopBlendDiffuseAlpha:
+    case kTopBlendFactorAlpha:
+    case kTopBlendCurrentAlpha:
+    case kTopMultiplyAdd:
+    case kTopLerp:
+      return true;
+    default:
+      return !alpha && colour_only(op);
+  }
 }
 bool arg_supported(uint32_t a) {
   uint32_t s = a & kTaSelectMask;
@@ -56,52 +93,98 @@ bool arg_supported(uint32_t a) {
          (s == kTaDiffuse || s == kTaCurrent || s == kTaTexture || s == kTaTFactor ||
           s == kTaSpecular);
 }
+bool reads_arg0(uint32_t op) {
+  return op == kTopMultiplyAdd || op == kTopLerp;
+}
 bool reads_arg1(uint32_t op) {
   return op != kTopDisable && op != kTopSelectArg2;
 }
 bool reads_arg2(uint32_t op) {
   return op != kTopDisable && op != kTopSelectArg1;
 }
-bool reads_texture(uint32_t op, uint32_t a1, uint32_t a2) {
-  return (reads_arg1(op) && (a1 & kTaSelectMask) == kTaTexture) ||
-         (reads_arg2(op) && (a2 & kTaSelectMask) == kTaTexture);
+bool is_texture(uint32_t a) {
+  return (a & kTaSelectMask) == kTaTexture;
+}
+bool reads_texture(uint32_t op, uint32_t a0, uint32_t a1, uint32_t a2) {
+  return (reads_arg0(op) && is_texture(a0)) || (reads_arg1(op) && is_texture(a1)) ||
+         (reads_arg2(op) && is_texture(a2));
 }
 
-// Argument `a` of stage 0 (CURRENT is the diffuse colour there), all four channels.
-void stage_arg(uint32_t a, const float diffuse[4], const float specular[4], const float tfactor[4],
-               float out[4]) {
-  const float* src = diffuse;
+// The registers a stage's arguments read.
+struct StageInputs {
+  const float* diffuse;
+  const float* specular;
+  const float* tfactor;
+  const float* current;
+};
+
+// Argument `a`, all four channels (TEXTURE never gets here: see fixed_function_pixel).
+void stage_arg(uint32_t a, const StageInputs& in, float out[4]) {
+  const float* src = in.current;
   switch (a & kTaSelectMask) {
+    case kTaDiffuse:
+      src = in.diffuse;
+      break;
     case kTaTFactor:
-      src = tfactor;
+      src = in.tfactor;
       break;
     case kTaSpecular:
-      src = specular;
+      src = in.specular;
       break;
     default:
-      break;  // DIFFUSE, CURRENT (TEXTURE never gets here: see fixed_function_pixel)
+      break;  // CURRENT
   }
   for (int c = 0; c < 4; ++c) out[c] = (a & kTaAlphaReplicate) ? src[3] : src[c];
   if (a & kTaComplement)
     for (int c = 0; c < 4; ++c) out[c] = 1.0f - out[c];
 }
 
-float stage_op(uint32_t op, float a1, float a2, float current) {
+// One channel c of operation `op` (D3DTEXTUREOP), saturated; a0, a1, a2 are the arguments'
+// four channels (the colour-only operations read the alpha of arg1).
+float stage_op(uint32_t op, const float a0[4], const float a1[4], const float a2[4],
+               const StageInputs& in, int c) {
+  auto blend = [&](float alpha) { return a1[c] * alpha + a2[c] * (1.0f - alpha); };
   switch (op) {
     case kTopSelectArg1:
-      return saturate(a1);
+      return saturate(a1[c]);
     case kTopSelectArg2:
-      return saturate(a2);
+      return saturate(a2[c]);
     case kTopModulate:
-      return saturate(a1 * a2);
+      return saturate(a1[c] * a2[c]);
     case kTopModulate2x:
-      return saturate(a1 * a2 * 2.0f);
+      return saturate(a1[c] * a2[c] * 2.0f);
     case kTopModulate4x:
-      return saturate(a1 * a2 * 4.0f);
+      return saturate(a1[c] * a2[c] * 4.0f);
     case kTopAdd:
-      return saturate(a1 + a2);
+      return saturate(a1[c] + a2[c]);
+    case kTopAddSigned:
+      return saturate(a1[c] + a2[c] - 0.5f);
+    case kTopAddSigned2x:
+      return saturate((a1[c] + a2[c] - 0.5f) * 2.0f);
+    case kTopSubtract:
+      return saturate(a1[c] - a2[c]);
+    case kTopAddSmooth:
+      return saturate(a1[c] + a2[c] - a1[c] * a2[c]);
+    case kTopBlendDiffuseAlpha:
+      return saturate(blend(in.diffuse[3]));
+    case kTopBlendFactorAlpha:
+      return saturate(blend(in.tfactor[3]));
+    case kTopBlendCurrentAlpha:
+      return saturate(blend(in.current[3]));
+    case kTopModulateAlphaAddColor:
+      return saturate(a1[c] + a1[3] * a2[c]);
+    case kTopModulateColorAddAlpha:
+      return saturate(a1[c] * a2[c] + a1[3]);
+    case kTopModulateInvAlphaAddColor:
+      return saturate((1.0f - a1[3]) * a2[c] + a1[c]);
+    case kTopModulateInvColorAddAlpha:
+      return saturate((1.0f - a1[c]) * a2[c] + a1[3]);
+    case kTopMultiplyAdd:
+      return saturate(a0[c] + a1[c] * a2[c]);
+    case kTopLerp:
+      return saturate(a0[c] * a1[c] + (1.0f - a0[c]) * a2[c]);
     default:
-      return current;  // DISABLE
+      return in.current[c];  // DISABLE
   }
 }
 
@@ -143,6 +226,12 @@ void apply_fixed_function_states(const fx::PassModel& pass, FixedFunctionState* 
         case 6:
           t.alpha_arg2 = sv.value;
           break;
+        case 26:
+          t.color_arg0 = sv.value;
+          break;
+        case 27:
+          t.alpha_arg0 = sv.value;
+          break;
         default:
           break;  // the other stage states do not affect stage 0's arithmetic here
       }
@@ -167,19 +256,19 @@ bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
     return fail(
         "fixed-function texturing is not implemented (a Texture[i] state in a pass without "
         "shaders)");
-  const TextureStage& t = s.stages[0];
-  for (uint32_t op : {t.color_op, t.alpha_op})
-    if (!op_supported(op))
-      return fail("fixed-function texture operation " + std::to_string(op) +
-                  " on stage 0 is not implemented");
-  for (uint32_t a : {t.color_arg1, t.color_arg2, t.alpha_arg1, t.alpha_arg2})
-    if (!arg_supported(a))
-      return fail("fixed-function texture argument " + std::to_string(a) +
-                  " on stage 0 is not implemented");
-  for (int i = 1; i < 8; ++i)
-    if (s.stages[i].color_op != kTopDisable)
-      return fail("fixed-function texture stage " + std::to_string(i) +
-                  " is not implemented (ColorOp[" + std::to_string(i) + "] must be DISABLE)");
+  // Stages run up to the first with ColorOp DISABLE (D3D9: it disables the stages after it).
+  for (int i = 0; i < 8 && s.stages[i].color_op != kTopDisable; ++i) {
+    const TextureStage& t = s.stages[i];
+    const std::string stage = " on stage " + std::to_string(i) + " is not implemented";
+    if (!op_supported(t.color_op, false))
+      return fail("fixed-function texture operation " + std::to_string(t.color_op) + stage);
+    if (!op_supported(t.alpha_op, true))
+      return fail("fixed-function texture alpha operation " + std::to_string(t.alpha_op) + stage);
+    for (uint32_t a :
+         {t.color_arg0, t.color_arg1, t.color_arg2, t.alpha_arg0, t.alpha_arg1, t.alpha_arg2})
+      if (!arg_supported(a))
+        return fail("fixed-function texture argument " + std::to_string(a) + stage);
+  }
   return true;
 }
 
@@ -189,24 +278,29 @@ void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
   for (int c = 0; c < 3; ++c)
     tfactor[c] = float((s.texture_factor >> (16 - 8 * c)) & 0xff) / 255.0f;
   tfactor[3] = float(s.texture_factor >> 24) / 255.0f;
-  const TextureStage& t = s.stages[0];
-  float a1[4], a2[4];
-  // Colour: stage 0 DISABLE, or an operation reading the (unbound) texture, passes CURRENT.
-  if (t.color_op == kTopDisable || reads_texture(t.color_op, t.color_arg1, t.color_arg2)) {
-    for (int c = 0; c < 3; ++c) out[c] = diffuse[c];
-  } else {
-    stage_arg(t.color_arg1, diffuse, specular, tfactor, a1);
-    stage_arg(t.color_arg2, diffuse, specular, tfactor, a2);
-    for (int c = 0; c < 3; ++c) out[c] = stage_op(t.color_op, a1[c], a2[c], diffuse[c]);
+  float current[4] = {diffuse[0], diffuse[1], diffuse[2], diffuse[3]};  // CURRENT at stage 0
+  for (int i = 0; i < 8 && s.stages[i].color_op != kTopDisable; ++i) {
+    const TextureStage& t = s.stages[i];
+    const StageInputs in{diffuse, specular, tfactor, current};
+    float result[4] = {current[0], current[1], current[2], current[3]};
+    float a0[4], a1[4], a2[4];
+    // An operation reading the (unbound) texture passes CURRENT through (fixed_function.h).
+    if (!reads_texture(t.color_op, t.color_arg0, t.color_arg1, t.color_arg2)) {
+      stage_arg(t.color_arg0, in, a0);
+      stage_arg(t.color_arg1, in, a1);
+      stage_arg(t.color_arg2, in, a2);
+      for (int c = 0; c < 3; ++c) result[c] = stage_op(t.color_op, a0, a1, a2, in, c);
+    }
+    if (t.alpha_op != kTopDisable &&
+        !reads_texture(t.alpha_op, t.alpha_arg0, t.alpha_arg1, t.alpha_arg2)) {
+      stage_arg(t.alpha_arg0, in, a0);
+      stage_arg(t.alpha_arg1, in, a1);
+      stage_arg(t.alpha_arg2, in, a2);
+      result[3] = stage_op(t.alpha_op, a0, a1, a2, in, 3);
+    }
+    for (int c = 0; c < 4; ++c) current[c] = result[c];
   }
-  if (t.color_op == kTopDisable || t.alpha_op == kTopDisable ||
-      reads_texture(t.alpha_op, t.alpha_arg1, t.alpha_arg2)) {
-    out[3] = diffuse[3];
-  } else {
-    stage_arg(t.alpha_arg1, diffuse, specular, tfactor, a1);
-    stage_arg(t.alpha_arg2, diffuse, specular, tfactor, a2);
-    out[3] = stage_op(t.alpha_op, a1[3], a2[3], diffuse[3]);
-  }
+  for (int c = 0; c < 4; ++c) out[c] = current[c];
   if (s.specular_enable)
     for (int c = 0; c < 3; ++c) out[c] = saturate(out[c] + specular[c]);
 }

@@ -11,13 +11,18 @@
 // rasterizer's divide and viewport map them back to the same screen point) and their vertex
 // fog factor is always the specular alpha (they are not transformed, so there is no eye z).
 //
-// Pixel stage: texture stage 0 (ColorOp/AlphaOp SELECTARG1, SELECTARG2, MODULATE, MODULATE2X,
-// MODULATE4X, ADD, DISABLE; arguments DIFFUSE, CURRENT, TFACTOR, SPECULAR, TEXTURE, with the
-// COMPLEMENT and ALPHAREPLICATE modifiers); stages 1..7 must be DISABLE. No texture can be
-// bound (fixed-function texturing is not implemented: a Texture[i] state is an error); a
-// stage whose operation reads TEXTURE with no texture bound passes CURRENT through, as Wine's
-// wined3d does for unbound stages (so the default stage 0, MODULATE of TEXTURE and CURRENT,
-// gives the diffuse colour). Then SpecularEnable adds the specular RGB, then fog (raster/fog.h).
+// Pixel stage: the texture stages up to the first with ColorOp DISABLE, CURRENT starting as
+// the diffuse colour, every stage result saturated. Operations: DISABLE, SELECTARG1/2,
+// MODULATE(2X/4X), ADD, ADDSIGNED(2X), SUBTRACT, ADDSMOOTH, BLENDDIFFUSEALPHA,
+// BLENDFACTORALPHA, BLENDCURRENTALPHA, the four MODULATE..._ADD... colour operations,
+// MULTIPLYADD and LERP (arg0 first), with the D3DTEXTUREOP formulas; arguments DIFFUSE,
+// CURRENT, TFACTOR, SPECULAR, TEXTURE with the COMPLEMENT and ALPHAREPLICATE modifiers (TEMP,
+// CONSTANT and the texture-alpha, bump and dot-product operations are errors). No texture can
+// be bound (fixed-function texturing is not implemented: a Texture[i] state is an error); a
+// stage whose operation reads TEXTURE with no texture bound passes CURRENT through (fxr's
+// reading: a stage with nothing to sample is skipped; so the default stage 0, MODULATE of
+// TEXTURE and CURRENT, gives the diffuse colour). Then SpecularEnable adds the specular RGB, then
+// fog (raster/fog.h).
 #pragma once
 
 #include <cstdint>
@@ -30,9 +35,9 @@
 
 namespace fxr::host {
 
-struct TextureStage {
-  uint32_t color_op = 1, color_arg1 = 2, color_arg2 = 1;  // D3DTOP / D3DTA values
-  uint32_t alpha_op = 1, alpha_arg1 = 2, alpha_arg2 = 1;
+struct TextureStage {  // D3DTOP / D3DTA values, D3D9's defaults past stage 0
+  uint32_t color_op = 1, color_arg0 = 1, color_arg1 = 2, color_arg2 = 1;
+  uint32_t alpha_op = 1, alpha_arg0 = 1, alpha_arg1 = 2, alpha_arg2 = 1;
 };
 
 // The fixed-function device state. Like RasterState it persists from pass to pass of a
@@ -89,7 +94,7 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
 bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
                                 fx::Diagnostics& diags);
 
-// Texture stage 0 and the specular add over one pixel (stage arithmetic as D3D9 defines it,
+// The texture stages and the specular add over one pixel (stage arithmetic as D3D9 defines it,
 // every stage result saturated): diffuse and specular in, colour out (before fog).
 void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
                           const float specular[4], float out[4]);
