@@ -195,3 +195,69 @@ probe (0, 0) rgba (5, 3, 0, 0)
 )",
                   4);
 }
+
+TEST(ShaderSemanticsArrays, LoadFetchesATexelAtShaderModel2And3) {
+  // tex.Load(int3(x, y, mip)) at SM2/3 is an exact texel fetch: no filter (the sampler is
+  // linear), no address mode (outside reads 0), the mip level chosen by the third
+  // component; float locations truncate. A texture array element is a constant subscript,
+  // and the texture read by Load has its register block after the samplers
+  // (combined-samplers.shader_test:148).
+  expect_all_pass("load", R"(
+[sampler 0]
+filter linear linear linear
+address wrap wrap wrap
+
+[srv 0]
+size (2d, 1, 1)
+7.0 7.0 7.0 7.0
+
+[srv 1]
+size (2d, 2, 2)
+levels 2
+
+1.0 2.0 3.0 4.0     5.0 6.0 7.0 8.0
+9.0 10.0 11.0 12.0  13.0 14.0 15.0 16.0
+
+0.5 0.25 0.125 1.0
+
+[pixel shader]
+Texture2D t;
+sampler s;
+
+float4 main() : sv_target
+{
+    return t.Load(int3(1, 1, 0)) + 1000 * t.Load(int3(0, 0, 1)) + 0 * tex2D(s, float2(0, 0));
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (513, 264, 140, 1016)
+
+[pixel shader]
+Texture2D t;
+sampler s;
+
+float4 main() : sv_target
+{
+    return t.Load(float3(1.9, 0.2, 0)) + 100 * t.Load(int3(2, 0, 0)) + 10 * t.Load(int3(0, 0, 2))
+           + 0 * tex2D(s, float2(0, 0));
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (5, 6, 7, 8)
+
+[pixel shader]
+Texture2D t[2];
+
+float4 main() : sv_target
+{
+    return t[0].Load(int3(0, 0, 0)) + 10 * t[1].Load(int3(1, 0, 0));
+}
+
+[test]
+draw quad
+probe (0, 0) rgba (57, 67, 77, 87)
+)",
+                  6);
+}

@@ -401,6 +401,39 @@ technique t { pass p { CullMode = None; VertexShader = compile vs_3_0 vs(); Pixe
   EXPECT_EQ(f.px(3, 3)[2], 0);    // unbound: (0, 0, 0, 1)
 }
 
+// tex.Load in an effect (shader model 3): the texel fetch reads the texture parameter itself,
+// with no sampler state: texel (x, y) of the mip level asked for, zeros outside.
+TEST_F(TextureEffects, LoadReadsTheTextureParameterItself) {
+  write("fx/l.fx", R"(
+Texture2D Tex;
+struct VO { float4 P : POSITION; float2 UV : TEXCOORD0; };
+VO vs(float3 P : POSITION, float2 UV : TEXCOORD0) { VO o; o.P = float4(P, 1); o.UV = UV; return o; }
+float4 ps(float2 uv : TEXCOORD0) : COLOR {
+  int2 xy = int2(uv * float2(4, 2));
+  float4 outside = Tex.Load(int3(4, 0, 0));
+  return float4(Tex.Load(int3(xy, 0)).rg, outside.b, 1 - outside.a);
+}
+technique t { pass p { CullMode = None; VertexShader = compile vs_3_0 vs(); PixelShader = compile ps_3_0 ps(); } }
+)");
+  fx::Diagnostics d;
+  auto e = load("fx/l.fx", d);
+  ASSERT_TRUE(e);
+  Texture t = make_2d(4, 2, [](int x, int y) {
+    return RGBA{float(x) * 0.25f, float(y) * 0.5f, 0.5f, 1};
+  });
+  auto tex = with_texture(*e, "Tex", t);
+  Frame f = draw(*e, scene::make_screen_quad(), 8, 4, tex);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) {
+      // pixel (x, y) has uv ((x + 0.5) / 8, (y + 0.5) / 4): texel (x / 2, y / 2)
+      EXPECT_EQ(f.px(x, y)[0], uint8_t(std::lround(float(x / 2) * 0.25f * 255.0f)))
+          << x << "," << y;
+      EXPECT_EQ(f.px(x, y)[1], uint8_t(std::lround(float(y / 2) * 0.5f * 255.0f))) << x << "," << y;
+      EXPECT_EQ(f.px(x, y)[2], 0) << "a texel past the edge reads 0";
+      EXPECT_EQ(f.px(x, y)[3], 255) << "including its alpha";
+    }
+}
+
 TEST_F(TextureEffects, MissingTextureFailsTheDraw) {
   write("fx/m.fx", quad_effect("") + "\ntexture Other < string ResourceName = \"gone.png\"; >;\n");
   fx::Diagnostics d;

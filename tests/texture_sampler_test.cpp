@@ -435,6 +435,47 @@ TEST(TextureSampler, FilterAndAddressValuesFromD3D) {
 
 // ---- the twin ---------------------------------------------------------------------------------
 
+// Load (TexMode::Fetch): texel (x, y) of level `extra`, truncated toward zero; no filter,
+// no address mode, no wrap; outside the level or the chain reads (0, 0, 0, 0).
+RGBA fetch(const TextureSampler& s, TexDim dim, float x, float y, float z, float level) {
+  Lane l;
+  l.c[0] = x;
+  l.c[1] = y;
+  l.c[2] = z;
+  l.extra = level;
+  return sample_lanes(s, dim, TexMode::Fetch, std::vector<Lane>(4, l))[0];
+}
+
+TEST(TextureSampler, LoadFetchesTexelsWithoutSamplerState) {
+  SamplerDesc d;  // wrap addressing and linear filters: a fetch must ignore both
+  d.mag_filter = d.min_filter = d.mip_filter = Filter::Linear;
+  TextureSampler s(shared(index_texture(4, 3)), d);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x)
+      EXPECT_EQ(fetch(s, TexDim::Tex2D, float(x), float(y), 0, 0),
+                (RGBA{float(x), float(y), 0, 1}));
+  const RGBA zero{0, 0, 0, 0};
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, 4, 0, 0, 0), zero);   // past the right edge: no wrap
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, 0, 3, 0, 0), zero);   // past the bottom
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, -1, 0, 0, 0), zero);  // left of the texture
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, -0.5f, 2.9f, 0, 0),
+            (RGBA{0, 2, 0, 1}));  // truncation toward zero
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0), zero);
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, 1e30f, 0, 0, 0), zero);
+  EXPECT_EQ(fetch(s, TexDim::Tex2D, 0, 0, 0, 1), zero);  // a level the texture does not have
+  EXPECT_EQ(fetch(s, TexDim::Tex1D, 2, 2, 0, 0), (RGBA{2, 0, 0, 1}));  // 1D: the first row
+  TextureSampler m(shared(mip_levels(64)), d);  // 7 levels: level i is (i, 100 + i, 0, 1)
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 0, 0, 0, 3), (RGBA{3, 103, 0, 1}));
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 7, 7, 0, 3), (RGBA{3, 103, 0, 1}));  // level 3 is 8x8
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 8, 0, 0, 3), zero);
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 0, 0, 0, 6), (RGBA{6, 106, 0, 1}));
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 0, 0, 0, 7), zero);
+  EXPECT_EQ(fetch(m, TexDim::Tex2D, 0, 0, 0, -1), zero);
+  TextureSampler v(shared(index_volume(3, 2, 5)), d);
+  EXPECT_EQ(fetch(v, TexDim::Tex3D, 2, 1, 4, 0), (RGBA{2, 1, 4, 1}));
+  EXPECT_EQ(fetch(v, TexDim::Tex3D, 2, 1, 5, 0), zero);
+}
+
 TEST(TextureSampler, StagedAndScalarTwinAgreeBitForBit) {
   std::mt19937 rng(1234);
   std::uniform_real_distribution<float> unit(-2.5f, 3.5f), small(-0.05f, 0.05f), lodd(-3.0f, 9.0f);
@@ -460,7 +501,7 @@ TEST(TextureSampler, StagedAndScalarTwinAgreeBitForBit) {
     d.max_anisotropy = 1 + rng() % 16;
     d.srgb_texture = rng() % 2;
     TexDim dim = TexDim(rng() % 4);
-    TexMode mode = TexMode(rng() % 4);
+    TexMode mode = TexMode(rng() % 5);  // Implicit, Bias, Lod, Grad, Fetch
     const Texture& t = dim == TexDim::Cube ? cube : dim == TexDim::Tex3D ? vol : tex2;
     TextureSampler s(shared(t), d);
     int n = 4 * (1 + int(rng() % 20));  // up to 80 lanes: more than one chunk

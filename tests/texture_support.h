@@ -178,7 +178,9 @@ inline std::vector<RGBA> sample_lanes(const TextureSampler& s, interp::TexDim di
       r.gy[k] = gy[k].data();
     }
   }
-  if (mode == interp::TexMode::Lod || mode == interp::TexMode::Bias) r.extra = extra.data();
+  if (mode == interp::TexMode::Lod || mode == interp::TexMode::Bias ||
+      mode == interp::TexMode::Fetch)
+    r.extra = extra.data();
   for (int k = 0; k < 4; ++k) r.out[k] = out[k].data();
   s.sample(r);
   for (int k = 0; k < 4; ++k) r.out[k] = ref[k].data();

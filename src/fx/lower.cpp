@@ -817,6 +817,7 @@ class Lowerer {
   Value intrinsic(const CallExpr* c, Intrinsic id);  // lower_intrinsics.inc
   Value texture(const CallExpr* c, Intrinsic id);    // lower_intrinsics.inc
   Value method(const CallExpr* c);                   // lower_intrinsics.inc
+  Value load(const CallExpr* c, const VarDecl* tex, int tex_element);  // lower_intrinsics.inc
   Value sample(TexIr t, int ncoord, const Value& coord, const Value* gx, const Value* gy, SourceLoc loc,
                const std::string& name);
 

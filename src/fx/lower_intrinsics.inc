@@ -355,11 +355,13 @@ Value Lowerer::sample(TexIr t, int ncoord, const Value& coord, const Value* gx, 
 
 // D3D10 texture methods at shader model 2/3: tex.Sample(sam, uv) samples through a combined
 // sampler (texture + sampler state); SampleLevel, SampleBias and SampleGrad map to the lod,
-// bias and gradient forms. Other methods (Load, Gather, GetDimensions...) need SM4.
+// bias and gradient forms; Load(location) is a texel fetch (TexMode::Fetch) through a slot of
+// the texture alone. Other methods (Gather, GetDimensions...) need SM4.
 Value Lowerer::method(const CallExpr* c) {
   const std::string& m = c->name;
   int tex_element = 0, element = 0;
   const VarDecl* tex = c->args.empty() ? nullptr : sampler_of(c->args[0], &tex_element);
+  if (m == "Load") return load(c, tex, tex_element);
   const VarDecl* sam = c->args.size() > 1 ? sampler_of(c->args[1], &element) : nullptr;
   bool known = m == "Sample" || m == "SampleLevel" || m == "SampleBias" || m == "SampleGrad";
   if (!known || !tex || !sam || tex->type.kind != Type::Kind::Object) {
@@ -393,6 +395,40 @@ Value Lowerer::method(const CallExpr* c) {
     return sample(t, ncoord, coord, &gx, &gy, c->loc, m);
   }
   return sample(t, ncoord, coord, nullptr, nullptr, c->loc, m);
+}
+
+// tex.Load(location): location is (x, [y, [z,]] mip) as integers; a texture array element
+// is fixed by a constant subscript. The slot has no sampler (the texture alone), so no
+// sampler state applies. An offset argument needs shader model 4.
+Value Lowerer::load(const CallExpr* c, const VarDecl* tex, int tex_element) {
+  if (!tex || tex->type.kind != Type::Kind::Object) {
+    error("E5010", c->loc, "the texture method 'Load' is not available in shader model 2/3 on this object");
+    return zeros(4);
+  }
+  TexIr t;
+  int ncoord = 2;
+  switch (tex->type.object) {
+    case ObjectKind::Texture1D: t.dim = interp::TexDim::Tex1D; ncoord = 1; break;
+    case ObjectKind::Texture2D: t.dim = interp::TexDim::Tex2D; ncoord = 2; break;
+    case ObjectKind::Texture3D: t.dim = interp::TexDim::Tex3D; ncoord = 3; break;
+    default:
+      error("E5010", c->loc, "'Load' of a '" + tex->type.leaf().str() + "' is not available in shader model 2/3");
+      return zeros(4);
+  }
+  if (c->args.size() > 2) {
+    error("E5010", c->args.back()->loc, "texel offsets of 'Load' need shader model 4");
+    return zeros(4);
+  }
+  t.sampler = sampler_slot(tex, tex_element, tex, tex_element);
+  t.mode = interp::TexMode::Fetch;
+  // The location converts to int first (truncation), then to float for the sampler, so a
+  // float location fetches the texel it truncates to, as an int3 argument would.
+  Type it = Type::vector_of(ScalarKind::Int, ncoord + 1);
+  Value loc = convert(expr(c->args[1]), c->args[1]->type, it);
+  loc = convert(loc, it, Type::vector_of(ScalarKind::Float, ncoord + 1));
+  t.extra = loc[size_t(ncoord)];
+  Value coord(loc.begin(), loc.begin() + ncoord);
+  return sample(t, ncoord, coord, nullptr, nullptr, c->loc, "Load");
 }
 
 }  // namespace

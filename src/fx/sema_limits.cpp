@@ -182,7 +182,14 @@ class LimitChecker {
       // fxc compiles Sample / SampleLevel / SampleBias / SampleGrad at shader model 2/3 as
       // combined samplers (vkd3d corpus, native: sampler.shader_test, combined-samplers).
       const std::string& m = c->name;
+      // Load too, as a texel fetch (combined-samplers.shader_test compiles it natively at
+      // shader model 2/3; vertex shaders fetch textures only from vs_3_0).
       bool sm1_method = m == "Sample" || m == "SampleLevel" || m == "SampleBias" || m == "SampleGrad";
+      if (m == "Load") {
+        if (!pixel() && p_.major < 3)
+          limit(c->loc, "a vertex shader reads textures only from vs_3_0");
+        return;
+      }
       if (!sm1_method) limit(c->loc, "texture methods such as '" + m + "' need shader model 4");
       else if (!pixel() && m != "SampleLevel") limit(c->loc, "a vertex shader samples textures only with SampleLevel");
       else if (m == "SampleLevel" && p_.major < 3) limit(c->loc, "'SampleLevel' needs shader model 3");

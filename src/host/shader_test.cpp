@@ -355,31 +355,57 @@ ConstantMap allocate_constants(const CompiledShader& c, ShaderStage stage) {
 // samB[0] give samC s0-s2, samA s3, samB s4), ties in declaration order. A texture object
 // combined with a sampler (`tex.Sample(sam, uv)`) is a sampler of its own, sized by the
 // texture array and placed before the plain samplers (combined-samplers.shader_test).
+// A texture read by Load has one block after all the samplers, shared by its Load and by
+// every sampler combined with it: `Texture2D tex[2][2]; sampler sam;` reading
+// tex[0][0].Load, tex2D(sam) and tex[1][1].Sample(sam) gives sam s0 and tex s1-s4
+// (combined-samplers.shader_test:148, the one native result on this; derived, not documented).
 std::vector<int> allocate_samplers(const CompiledShader& c, ShaderStage stage) {
   const fx::LoweredShader& ls = c.ls;
   struct Var {
-    const fx::VarDecl* sampler;
-    int sampler_element;       // combined only
+    const fx::VarDecl* sampler;  // for a fetched texture's block: the texture
+    int sampler_element;         // combined only
     const fx::VarDecl* texture;  // null: a plain sampler
     int used = 0, declared = 1, start = -1;
+    bool fetched = false;  // the block of a texture read by Load
   };
   auto decl_index = [&](const fx::VarDecl* v) {
     auto it = std::find(c.ast->globals.begin(), c.ast->globals.end(), v);
     return int(it - c.ast->globals.begin());
   };
+  auto texture_of = [&](size_t slot) -> const fx::VarDecl* {
+    return slot < ls.sampler_textures.size() ? ls.sampler_textures[slot] : nullptr;
+  };
+  std::vector<const fx::VarDecl*> fetched;  // textures with a Load slot (sampler == texture)
+  for (size_t i = 0; i < ls.samplers.size(); ++i)
+    if (texture_of(i) && texture_of(i) == ls.samplers[i]) fetched.push_back(texture_of(i));
+  auto is_fetched = [&](const fx::VarDecl* t) {
+    return t && std::find(fetched.begin(), fetched.end(), t) != fetched.end();
+  };
+  struct Key {
+    const fx::VarDecl* sampler;
+    const fx::VarDecl* texture;
+    int sampler_element;
+  };
+  auto key_of = [&](size_t slot) {
+    const fx::VarDecl* tex = texture_of(slot);
+    if (is_fetched(tex)) return Key{tex, tex, 0};
+    int se = tex && slot < ls.sampler_elements.size() ? ls.sampler_elements[slot] : 0;
+    return Key{ls.samplers[slot], tex, se};
+  };
   std::vector<Var> vars;
   auto find = [&](size_t slot) -> Var* {
-    const fx::VarDecl* tex = slot < ls.sampler_textures.size() ? ls.sampler_textures[slot] : nullptr;
-    int se = tex && slot < ls.sampler_elements.size() ? ls.sampler_elements[slot] : 0;
+    const Key k = key_of(slot);
     for (Var& x : vars)
-      if (x.sampler == ls.samplers[slot] && x.texture == tex && x.sampler_element == se) return &x;
+      if (x.sampler == k.sampler && x.texture == k.texture &&
+          x.sampler_element == k.sampler_element)
+        return &x;
     return nullptr;
   };
   for (size_t i = 0; i < ls.samplers.size(); ++i) {
     if (find(i)) continue;
-    const fx::VarDecl* tex = i < ls.sampler_textures.size() ? ls.sampler_textures[i] : nullptr;
-    Var x{ls.samplers[i], tex ? ls.sampler_elements[i] : 0, tex, 0, 1, -1};
-    x.declared = (tex ? tex : ls.samplers[i])->type.leaf_count();
+    const Key k = key_of(i);
+    Var x{k.sampler, k.sampler_element, k.texture, 0, 1, -1, is_fetched(k.texture)};
+    x.declared = (k.texture ? k.texture : k.sampler)->type.leaf_count();
     vars.push_back(x);
   }
   // combined first, then plain; each in declaration order
@@ -390,7 +416,7 @@ std::vector<int> allocate_samplers(const CompiledShader& c, ShaderStage stage) {
     return a.sampler_element < b.sampler_element;
   });
   auto element_of = [&](size_t slot) {
-    bool combined = slot < ls.sampler_textures.size() && ls.sampler_textures[slot];
+    bool combined = texture_of(slot) != nullptr;
     if (combined) return slot < ls.texture_elements.size() ? ls.texture_elements[slot] : 0;
     return slot < ls.sampler_elements.size() ? ls.sampler_elements[slot] : 0;
   };
@@ -408,7 +434,10 @@ std::vector<int> allocate_samplers(const CompiledShader& c, ShaderStage stage) {
   std::vector<Var*> order;
   for (Var& x : vars)
     if (x.start < 0) order.push_back(&x);
-  std::stable_sort(order.begin(), order.end(), [](const Var* a, const Var* b) { return a->used > b->used; });
+  std::stable_sort(order.begin(), order.end(), [](const Var* a, const Var* b) {
+    if (a->fetched != b->fetched) return b->fetched;
+    return a->used > b->used;
+  });
   for (Var* x : order) {
     int s = 0;
     for (;; ++s) {

@@ -70,6 +70,10 @@ class TestSampler : public interp::Sampler {
   TestSampler(const TextureDesc* t, SamplerDesc s) : tex_(t), s_(s) {}
 
   void sample(const interp::TexRequest& req) const override {
+    if (req.mode == interp::TexMode::Fetch) {
+      fetch(req);
+      return;
+    }
     for (int l = 0; l < req.lanes; ++l) {
       float c[3] = {0, 0, 0};
       for (int i = 0; i < 3; ++i)
@@ -93,6 +97,7 @@ class TestSampler : public interp::Sampler {
           break;
         }
         case interp::TexMode::Lod:
+        case interp::TexMode::Fetch:
           lod = req.extra ? req.extra[l] : 0.0f;
           break;
         case interp::TexMode::Grad: {
@@ -114,6 +119,32 @@ class TestSampler : public interp::Sampler {
  private:
   const TextureDesc* tex_;
   SamplerDesc s_;
+
+  // Load: texel (x, y, z) of level `extra`, truncated toward zero; (0, 0, 0, 0) outside the
+  // level or the chain (the D3D10 rule for an out-of-range Load).
+  void fetch(const interp::TexRequest& req) const {
+    auto inside = [](float f, int n, int* i) {
+      if (!(f > -1.0f && f < float(n))) return false;
+      *i = int(f);
+      return true;
+    };
+    for (int l = 0; l < req.lanes; ++l) {
+      float rgba[4] = {0, 0, 0, 0};
+      int level, x, y = 0, z = 0;
+      const bool has_y = tex_->dim != interp::TexDim::Tex1D, has_z = tex_->dim == interp::TexDim::Tex3D;
+      bool ok = tex_->dim != interp::TexDim::Cube && inside(req.extra ? req.extra[l] : 0.0f, tex_->levels, &level);
+      ok = ok && inside(req.coord[0] ? req.coord[0][l] : 0.0f, tex_->level_width(level), &x);
+      ok = ok && (!has_y || inside(req.coord[1] ? req.coord[1][l] : 0.0f, tex_->level_height(level), &y));
+      ok = ok && (!has_z || inside(req.coord[2] ? req.coord[2][l] : 0.0f, tex_->level_depth(level), &z));
+      if (ok && size_t(level) < tex_->data.size()) {
+        const size_t at = ((size_t(z) * size_t(tex_->level_height(level)) + size_t(y)) *
+                               size_t(tex_->level_width(level)) + size_t(x)) * 4;
+        if (at + 3 < tex_->data[size_t(level)].size())
+          for (int k = 0; k < 4; ++k) rgba[k] = tex_->data[size_t(level)][at + size_t(k)];
+      }
+      for (int k = 0; k < 4; ++k) req.out[k][l] = rgba[k];
+    }
+  }
 
   float lod_from(const float gx[3], const float gy[3]) const {
     const float size[3] = {float(tex_->width), float(tex_->height), float(tex_->depth)};

@@ -96,7 +96,7 @@ std::string Program::disassemble(const fx::SourceManager* sm) const {
     if (in.op == Op::tex) {
       const TexOperands& t = textures[in.a];
       static const char* dims[] = {"1d", "2d", "3d", "cube"};
-      static const char* modes[] = {"", " bias", " lod", " grad"};
+      static const char* modes[] = {"", " bias", " lod", " grad", " fetch"};  // TexMode order
       line += reg(in.d) + ".." + reg(uint16_t(in.d + 3)) + ", s" + std::to_string(t.sampler) + "." +
               dims[int(t.dim)] + modes[int(t.mode)] + " (";
       for (int c = 0; c < 3 && t.coord[c] != kNoReg; ++c) line += (c ? ", " : "") + reg(t.coord[c]);

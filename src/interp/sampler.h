@@ -19,6 +19,11 @@ enum class TexMode : uint8_t {
   Bias,      // implicit LOD + `extra` (tex2Dbias: the coordinate's w)
   Lod,       // LOD = `extra` (tex2Dlod: the coordinate's w)
   Grad,      // LOD from explicit gradients (ddx in gx, ddy in gy)
+  // A texel fetch (the D3D10 method `Load`): the coordinates are texel indices (integers held
+  // as floats, truncated toward zero), `extra` the mip level. No filtering, no address mode,
+  // no sampler state: a texel outside the level, or a level outside the chain, reads
+  // (0, 0, 0, 0), as D3D10 defines an out-of-range Load.
+  Fetch,
 };
 
 struct TexRequest {

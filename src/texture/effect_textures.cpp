@@ -128,6 +128,13 @@ bool parse_texture_override(const std::string& arg, TextureOverride* out) {
 ResolvedSampler resolve_sampler(const fx::Effect& effect, const fx::VarDecl* sampler) {
   ResolvedSampler r;
   if (!sampler) return r;
+  // A texture read by Load has a slot of its own (the texture variable stands for the
+  // sampler): its texture is itself, with no sampler state.
+  if (const fx::Parameter* p = effect.find_parameter(sampler->name);
+      p && is_texture_type(p->type)) {
+    r.texture = p;
+    return r;
+  }
   SamplerDesc& d = r.desc;
   for (const fx::StateAssignment* sa : sampler->sampler_states) {
     const fx::StateInfo* info = fx::find_state(sa->name, true);

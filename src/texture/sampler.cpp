@@ -61,6 +61,10 @@ void TextureSampler::sample(const TexRequest& r) const {
       for (int l = 0; l < r.lanes; ++l) r.out[k][l] = k == 3 ? 1.0f : 0.0f;
     return;
   }
+  if (r.mode == TexMode::Fetch) {
+    fetch(r);
+    return;
+  }
   const Texture& t = *tex_;
   const int ncoord = r.dim == TexDim::Tex1D ? 1 : r.dim == TexDim::Tex2D ? 2 : 3;
   const bool cube_req = r.dim == TexDim::Cube;
@@ -207,6 +211,25 @@ void TextureSampler::sample(const TexRequest& r) const {
       }
       for (int k = 0; k < 4; ++k) r.out[k][base_lane + l] = o0[k];
     }
+  }
+}
+
+// TexMode::Fetch over the lanes: no derivatives, no filtering (sampler_common.h's
+// fetch_texel per lane, as sample_reference does).
+void TextureSampler::fetch(const TexRequest& r) const {
+  const int nlev = tex_->level_count();
+  auto level_view = [&](int level) {
+    const View& v = views_[size_t(level)];
+    return LevelView{v.texels, v.w, v.h, v.d, v.fw, v.fh, v.fd};
+  };
+  const float* cx = r.coord[0];
+  const float* cy = r.dim != TexDim::Tex1D ? r.coord[1] : nullptr;
+  const float* cz = r.dim == TexDim::Tex3D ? r.coord[2] : nullptr;
+  for (int l = 0; l < r.lanes; ++l) {
+    float o[4];
+    fetch_texel(level_view, nlev, cx ? cx[l] : 0.0f, cy ? cy[l] : 0.0f, cz ? cz[l] : 0.0f,
+                r.extra ? r.extra[l] : 0.0f, o);
+    for (int k = 0; k < 4; ++k) r.out[k][l] = o[k];
   }
 }
 

@@ -91,6 +91,8 @@ class TextureSampler final : public interp::Sampler {
   static float isotropic_lod(const float dx[3], const float dy[3]);
 
  private:
+  void fetch(const interp::TexRequest& req) const;  // TexMode::Fetch (Load)
+
   std::shared_ptr<const Texture> tex_;
   struct View {  // a level as the staged sampler reads it (sampler_common.h's LevelView)
     const float* texels;

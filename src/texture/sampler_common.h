@@ -91,6 +91,26 @@ struct Addressing {
   return tap2(L, x, y, iz, a);
 }
 
+// A texel fetch (TexMode::Fetch) on a chain of `nlev` levels: texel (x, y, z) of `level`, or
+// zeros outside. Coordinates arrive as floats holding integers; they are truncated toward
+// zero, and NaN or values beyond int range count as outside.
+template <typename LevelOf>
+inline void fetch_texel(LevelOf&& level_view, int nlev, float fx, float fy, float fz, float flevel,
+                        float out[4]) {
+  for (int k = 0; k < 4; ++k) out[k] = 0.0f;
+  auto index = [](float f, int n, int* i) {
+    if (!(f > -1.0f && f < float(n))) return false;  // also false for NaN
+    *i = int(f);                                     // truncation toward zero: -0.5 -> 0
+    return true;
+  };
+  int level, x, y, z;
+  if (!index(flevel, nlev, &level)) return;
+  const LevelView L = level_view(level);
+  if (!index(fx, L.w, &x) || !index(fy, L.h, &y) || !index(fz, L.d, &z)) return;
+  const float* t = L.texels + ((size_t(z) * size_t(L.h) + size_t(y)) * size_t(L.w) + size_t(x)) * 4;
+  for (int k = 0; k < 4; ++k) out[k] = t[k];
+}
+
 // Rule 6 on one level. `volume`: filter in w too; else w picks the slice (point) of a volume
 // or is unused for a 2D level (depth 1).
 inline void filter_level(const LevelView& L, bool linear, bool volume, float u, float v, float w,

@@ -47,7 +47,15 @@ void derivatives(const TexRequest& r, int lane, float dx[3], float dy[3]) {
 void TextureSampler::sample_reference(const TexRequest& r) const {
   for (int lane = 0; lane < r.lanes; ++lane) {
     float out[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-    if (tex_) {
+    if (tex_ && r.mode == TexMode::Fetch) {
+      // The texel fetch: texel (x, y, z) of level `extra` of face 0, zeros outside.
+      const Texture& t = *tex_;
+      auto level_view = [&](int level) { return view_of(t.level(0, level)); };
+      const float x = r.coord[0] ? r.coord[0][lane] : 0.0f;
+      const float y = r.dim != TexDim::Tex1D && r.coord[1] ? r.coord[1][lane] : 0.0f;
+      const float z = r.dim == TexDim::Tex3D && r.coord[2] ? r.coord[2][lane] : 0.0f;
+      fetch_texel(level_view, t.level_count(), x, y, z, r.extra ? r.extra[lane] : 0.0f, out);
+    } else if (tex_) {
       const Texture& t = *tex_;
       const bool cube_req = r.dim == TexDim::Cube;
       const bool volume = r.dim == TexDim::Tex3D;
