@@ -55,6 +55,22 @@ FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_center
   return fe;
 }
 
+void prepare_vertex_cache(const DrawCall& call, VertexCache* cache) {
+  const size_t n = call.vertices->count;
+  cache->outcode.resize(n);
+  cache->snapped.resize(n);
+  cache->snapped_ok.resize(n);
+}
+
+void cache_vertices(const FrontEnd& fe, uint32_t first, uint32_t last, VertexCache* cache) {
+  const float* position = fe.call->vertices->position.data();
+  for (uint32_t v = first; v < last; ++v) {
+    const float* pos = position + 4 * size_t{v};
+    cache->outcode[v] = clip_outcode(fe.planes, pos);
+    cache->snapped_ok[v] = snap_vertex(fe.setup, pos, &cache->snapped[v]) ? 1 : 0;
+  }
+}
+
 namespace {
 
 // Largest render target side the guard band (clip.h) leaves room for.
@@ -203,11 +219,20 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   const int nv = static_cast<int>(sv.num_varyings);
   const float* pos[3] = {&sv.position[4 * size_t{v[0]}], &sv.position[4 * size_t{v[1]}],
                          &sv.position[4 * size_t{v[2]}]};
+  const VertexCache* cache = fe.vertex_cache;
   uint32_t oc[3];
-  for (int i = 0; i < 3; ++i) oc[i] = clip_outcode(fe.planes, pos[i]);
+  for (int i = 0; i < 3; ++i) oc[i] = cache ? cache->outcode[v[i]] : clip_outcode(fe.planes, pos[i]);
   TriangleSetup t;
   if ((oc[0] | oc[1] | oc[2]) == 0) {
-    SetupResult r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
+    SetupResult r;
+    if (!cache) {
+      r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
+    } else if (cache->snapped_ok[v[0]] && cache->snapped_ok[v[1]] && cache->snapped_ok[v[2]]) {
+      const SnappedVertex snapped[3] = {cache->snapped[v[0]], cache->snapped[v[1]], cache->snapped[v[2]]};
+      r = setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
+    } else {
+      r = SetupResult::Empty;  // as setup_triangle when a vertex does not snap
+    }
     count(r, &out->stats);
     if (fe.trace) report(fe, prim, v, 0, 0, pos, v, fate_of(r), &t);
     if (r == SetupResult::Drawn) out->triangles.push_back(t);

@@ -30,14 +30,30 @@ bool drawable(const DrawCall& call);
 // The pixels a draw may touch: viewport, render target (and depth buffer), scissor if enabled.
 Rect draw_rect(const DrawCall& call);
 
+// What the front end needs of each draw vertex, computed once per vertex instead of once per
+// triangle using it (about six in a closed mesh): the clip outcode and the snapped position.
+struct VertexCache {
+  std::vector<uint32_t> outcode;
+  std::vector<SnappedVertex> snapped;
+  std::vector<uint8_t> snapped_ok;  // snap_vertex's result
+};
+
 struct FrontEnd {
   const DrawCall* call = nullptr;
   ClipPlanes planes;
   SetupParams setup;
   PipelineTrace* trace = nullptr;  // the draw's (trace.h)
+  // Filled by cache_vertices for every draw vertex, or null: computed per triangle (the
+  // reference rasterizer's way; the results are the same).
+  const VertexCache* vertex_cache = nullptr;
 };
 
 FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_centers);
+
+// Sizes `cache` for the draw's vertices (cache_vertices then fills ranges of it).
+void prepare_vertex_cache(const DrawCall& call, VertexCache* cache);
+// clip_outcode and snap_vertex of draw vertices [first, last).
+void cache_vertices(const FrontEnd& fe, uint32_t first, uint32_t last, VertexCache* cache);
 
 // The triangles made from some primitives of a draw, with the varyings of the vertices the
 // clipper created (num_varyings floats each, addressed by kClippedVertexBit references).

@@ -15,6 +15,7 @@ namespace {
 
 constexpr uint32_t kMinChunkTriangles = 4096;
 constexpr uint32_t kStagingTriangles = 256;
+constexpr uint32_t kMinVertexTask = 16384;
 
 void add(DrawStats* to, const DrawStats& s) {
   to->triangles_in += s.triangles_in;
@@ -28,6 +29,7 @@ void add(DrawStats* to, const DrawStats& s) {
 }  // namespace
 
 struct Pipeline::DrawScratch {
+  VertexCache vertex_cache;
   std::vector<BinnedChunk> chunks;
   std::vector<TileScratch> workers;
 };
@@ -56,7 +58,18 @@ DrawStats Pipeline::draw(const DrawCall& call) {
   const Rect rect = draw_rect(call);
   if (rect.left >= rect.right || rect.top >= rect.bottom) return stats;
 
-  const FrontEnd fe = make_front_end(call, rect, config_.d3d10_pixel_centers);
+  FrontEnd fe = make_front_end(call, rect, config_.d3d10_pixel_centers);
+  if (triangle_count(call.topology, call.index_count) > 0) {  // triangles share vertices
+    VertexCache& cache = scratch_->vertex_cache;
+    prepare_vertex_cache(call, &cache);
+    const uint32_t nv = call.vertices->count;
+    const uint32_t per_task = std::max(kMinVertexTask, (nv + 4 * threads() - 1) / (4 * threads()));
+    pool_->parallel_for((nv + per_task - 1) / per_task, [&](size_t task, unsigned) {
+      const uint32_t first = static_cast<uint32_t>(task) * per_task;
+      cache_vertices(fe, first, std::min(nv, first + per_task), &cache);
+    });
+    fe.vertex_cache = &cache;
+  }
   TileGrid grid;
   grid.tile_size = config_.tile_size;
   grid.columns = (rect.right + grid.tile_size - 1) / grid.tile_size;

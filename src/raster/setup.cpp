@@ -56,6 +56,13 @@ SetupResult setup_triangle(const SetupParams& p, const float* const pos[3],
   for (int i = 0; i < 3; ++i) {
     if (!snap_vertex(p, pos[i], &v[i])) return SetupResult::Empty;
   }
+  return setup_snapped_triangle(p, v, ref, flat, primitive, t);
+}
+
+SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex snapped[3],
+                                   const uint32_t ref[3], uint32_t flat, uint32_t primitive,
+                                   TriangleSetup* t) {
+  Snapped v[3] = {snapped[0], snapped[1], snapped[2]};
   uint32_t r[3] = {ref[0], ref[1], ref[2]};
   int64_t e = int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) -
               int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);

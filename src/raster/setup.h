@@ -51,8 +51,8 @@ struct TriangleSetup {
   float l1x, l1y, l2x, l2y;
   float p1x, p1y, p2x, p2y, qx, qy, q0;
   float z0, dz1, dz2;
-  float depth_offset;  // DepthBias + SlopeScaleDepthBias * max(|dz/dx|, |dz/dy|)
-  uint32_t vertex[3];  // varyings of the (reordered) vertices
+  float depth_offset;    // DepthBias + SlopeScaleDepthBias * max(|dz/dx|, |dz/dy|)
+  uint32_t vertex[3];    // varyings of the (reordered) vertices
   uint32_t flat_vertex;  // first vertex of the original primitive (FLAT / Flat inputs)
   uint32_t primitive;    // index of the original primitive in the draw
   bool front;            // clockwise on screen (points and lines: true)
@@ -93,6 +93,12 @@ bool snap_vertex(const SetupParams& params, const float* pos, SnappedVertex* out
 SetupResult setup_triangle(const SetupParams& params, const float* const pos[3],
                            const uint32_t ref[3], uint32_t flat, uint32_t primitive,
                            TriangleSetup* out);
+
+// setup_triangle after its snap_vertex calls: the same result for vertices snap_vertex
+// produced (the caller returns Empty itself when one of them failed to snap).
+SetupResult setup_snapped_triangle(const SetupParams& params, const SnappedVertex snapped[3],
+                                   const uint32_t ref[3], uint32_t flat, uint32_t primitive,
+                                   TriangleSetup* out);
 
 // Sets up a line between clip-space positions pos[0], pos[1] (ref: their varyings);
 // depth_offset is given (wireframe edges take their triangle's, lines none), as is facing.
