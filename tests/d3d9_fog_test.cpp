@@ -529,7 +529,8 @@ TEST(FixedFunction, UnimplementedStatesAreClearErrors) {
 texture Tex;
 float4 VS(float4 p : POSITION) : POSITION { return p; }
 float4 PS() : COLOR { return 1; }
-technique Textured { pass { Lighting = FALSE; Texture[0] = <Tex>; } }
+technique Generated { pass { Lighting = FALSE; Texture[0] = <Tex>; TexCoordIndex[0] = CAMERASPACEPOSITION; } }
+technique Transformed { pass { Lighting = FALSE; Texture[0] = <Tex>; TextureTransformFlags[0] = COUNT2; } }
 technique Stage1 { pass { Lighting = FALSE; ColorOp[1] = DOTPRODUCT3; } }
 technique Bump { pass { Lighting = FALSE; ColorOp[0] = BUMPENVMAP; } }
 technique VertexOnly { pass { VertexShader = compile vs_2_0 VS(); } }
@@ -544,7 +545,11 @@ technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
   fxr::Camera cam;
   const fxr::Mesh m = quad(-1, -1, 1, 1, 0.5f, {1, 0, 0, 1}, {0, 0, 0, 1});
   const std::pair<const char*, const char*> cases[] = {
-      {"Textured", "fixed-function texturing is not implemented"},
+      {"Generated",
+       "fixed-function texture coordinate generation (TexCoordIndex 131072) on stage 0 is not "
+       "implemented"},
+      {"Transformed",
+       "fixed-function texture transforms (TextureTransformFlags) on stage 0 is not implemented"},
       {"Stage1", "fixed-function texture operation 24 on stage 1 is not implemented"},
       {"Bump", "fixed-function texture operation 22 on stage 0 is not implemented"},
       {"VertexOnly", "mixing a shader with the fixed-function pipeline is not implemented"},
@@ -591,6 +596,66 @@ TEST(Fog, FogOutputKeptOnlyForVertexFog) {
     for (const fxr::fx::ShaderSignatureEntry& out : vs->outputs) has_fog |= out.semantic == "FOG0";
     EXPECT_EQ(has_fog, kept) << tech;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A textured fixed-function pass (stage 0 MODULATE of TEXTURE and DIFFUSE, colour and alpha,
+// bilinear, clamped) gives the same bits as the shader that does the same: both sample
+// through the same sampler with the same interpolated coordinates.
+TEST(FixedFunction, TexturedStageMatchesTheEquivalentShader) {
+  const char* kEffect = R"(
+texture Tex < string Function = "Fill"; int Width = 8; int Height = 8; >;
+float4 Fill(float2 uv : POSITION, float2 texel : PSIZE) : COLOR {
+  return float4(uv.x, uv.y, 1 - uv.x, 0.5 + 0.5 * uv.y); }
+sampler S = sampler_state { Texture = <Tex>; MinFilter = LINEAR; MagFilter = LINEAR;
+  AddressU = CLAMP; AddressV = CLAMP; };
+struct V { float4 pos : POSITION; float4 c : COLOR0; float2 uv : TEXCOORD0; };
+V VS(float4 p : POSITION, float4 c : COLOR0, float2 uv : TEXCOORD0) { V o; o.pos = p; o.c = c; o.uv = uv; return o; }
+float4 PS(float4 c : COLOR0, float2 uv : TEXCOORD0) : COLOR { return tex2D(S, uv) * c; }
+technique Shader { pass { CullMode = NONE; ZEnable = FALSE;
+  VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
+technique Fixed { pass { CullMode = NONE; ZEnable = FALSE; Lighting = FALSE; Texture[0] = <Tex>;
+  MinFilter[0] = LINEAR; MagFilter[0] = LINEAR; AddressU[0] = CLAMP; AddressV[0] = CLAMP;
+  AlphaOp[0] = MODULATE; } }
+technique Untextured { pass { CullMode = NONE; ZEnable = FALSE; Lighting = FALSE; } }
+)";
+  auto e = fxr::Effect::from_string("ffp_texture.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  auto m = fxr::Mesh::from_streams(
+      {{"POSITION",
+        3,
+        {-0.9f, -0.7f, 0.5f, -0.6f, 0.9f, 0.5f, 0.8f, -0.9f, 0.5f, 0.9f, 0.6f, 0.5f}},
+       {"COLOR0",
+        4,
+        {1, 1, 1, 1, 0.2f, 0.9f, 0.5f, 0.7f, 0.8f, 0.3f, 1, 0.25f, 0.6f, 0.6f, 0.1f, 1}},
+       {"TEXCOORD0", 2, {-0.1f, 1.2f, 0.0f, -0.2f, 1.1f, 1.0f, 0.9f, 0.1f}}},
+      {0, 1, 2, 2, 1, 3});
+  ASSERT_TRUE(m) << m.status().text;
+  auto render = [&](const char* tech) {
+    fxr::RenderOptions o;
+    o.width = 48;
+    o.height = 40;
+    o.float_target = true;
+    auto r = fxr::Renderer::create(o);
+    EXPECT_TRUE(r);
+    fxr::Camera cam;
+    fxr::Status s = r->draw(e.value(), tech, m.value(), fxr::identity(), cam);
+    EXPECT_TRUE(s) << tech << ": " << s.text;
+    return r->rgba_float();
+  };
+  const std::vector<float> shader = render("Shader"), fixed = render("Fixed"),
+                           plain = render("Untextured");
+  ASSERT_EQ(shader.size(), fixed.size());
+  size_t differ = 0, textured = 0;
+  for (size_t i = 0; i < shader.size(); ++i) {
+    differ += shader[i] != fixed[i];
+    textured += fixed[i] != plain[i];
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(textured, shader.size() / 4);  // the texture did change most drawn pixels
 }
 
 }  // namespace

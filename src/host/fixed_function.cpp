@@ -1,6 +1,7 @@
 #include "host/fixed_function.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "fx/state_table.h"
@@ -116,9 +117,11 @@ struct StageInputs {
   const float* specular;
   const float* tfactor;
   const float* current;
+  const float* texture;  // the stage's texel, null when no texture is bound
 };
 
-// Argument `a`, all four channels (TEXTURE never gets here: see fixed_function_pixel).
+// Argument `a`, all four channels (TEXTURE only when the stage has a texture:
+// fixed_function_pixel).
 void stage_arg(uint32_t a, const StageInputs& in, float out[4]) {
   const float* src = in.current;
   switch (a & kTaSelectMask) {
@@ -130,6 +133,9 @@ void stage_arg(uint32_t a, const StageInputs& in, float out[4]) {
       break;
     case kTaSpecular:
       src = in.specular;
+      break;
+    case kTaTexture:
+      src = in.texture ? in.texture : in.current;
       break;
     default:
       break;  // CURRENT
@@ -232,12 +238,58 @@ void apply_fixed_function_states(const fx::PassModel& pass, FixedFunctionState* 
         case 27:
           t.alpha_arg0 = sv.value;
           break;
+        case 11:
+          t.texcoord_index = sv.value;
+          break;
+        case 24:
+          t.texture_transform_flags = sv.value;
+          break;
         default:
           break;  // the other stage states do not affect stage 0's arithmetic here
       }
     } else if (info.cls == StateClass::Other && std::string(info.name) == "Texture" &&
-               sv.reference && !s->bound_texture) {
-      s->bound_texture = &sv;
+               sv.index >= 0 && sv.index < 8) {
+      s->stages[sv.index].texture = sv.reference;
+    } else if (info.cls == StateClass::Sampler && sv.index >= 0 && sv.index < 8) {
+      texture::SamplerDesc& d = s->stages[sv.index].sampler;
+      const uint32_t u = sv.value;
+      switch (info.d3d_id) {  // D3DSAMPLERSTATETYPE, as texture/effect_textures.cpp reads them
+        case 1:
+          d.address_u = texture::address_from_d3d(u);
+          break;
+        case 2:
+          d.address_v = texture::address_from_d3d(u);
+          break;
+        case 3:
+          d.address_w = texture::address_from_d3d(u);
+          break;
+        case 4:
+          d.border_color = u;
+          break;
+        case 5:
+          d.mag_filter = texture::filter_from_d3d(u);
+          break;
+        case 6:
+          d.min_filter = texture::filter_from_d3d(u);
+          break;
+        case 7:
+          d.mip_filter = texture::filter_from_d3d(u);
+          break;
+        case 8:
+          std::memcpy(&d.mip_lod_bias, &u, 4);
+          break;
+        case 9:
+          d.max_mip_level = u;
+          break;
+        case 10:
+          d.max_anisotropy = u;
+          break;
+        case 11:
+          d.srgb_texture = u != 0;
+          break;
+        default:
+          break;
+      }
     }
   }
 }
@@ -252,10 +304,6 @@ bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
     return fail(
         "fixed-function lighting is not implemented (set Lighting = FALSE in a pass without "
         "shaders)");
-  if (s.bound_texture)
-    return fail(
-        "fixed-function texturing is not implemented (a Texture[i] state in a pass without "
-        "shaders)");
   // Stages run up to the first with ColorOp DISABLE (D3D9: it disables the stages after it).
   for (int i = 0; i < 8 && s.stages[i].color_op != kTopDisable; ++i) {
     const TextureStage& t = s.stages[i];
@@ -268,12 +316,29 @@ bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
          {t.color_arg0, t.color_arg1, t.color_arg2, t.alpha_arg0, t.alpha_arg1, t.alpha_arg2})
       if (!arg_supported(a))
         return fail("fixed-function texture argument " + std::to_string(a) + stage);
+    if (!t.texture) continue;
+    if (t.texcoord_index > 7)
+      return fail("fixed-function texture coordinate generation (TexCoordIndex " +
+                  std::to_string(t.texcoord_index) + ")" + stage);
+    if (t.texture_transform_flags != 0)
+      return fail("fixed-function texture transforms (TextureTransformFlags)" + stage);
+    if (t.sampler.srgb_texture) return fail("SRGBTexture in a fixed-function sampler" + stage);
   }
   return true;
 }
 
+FixedFunctionLayout fixed_function_layout(const FixedFunctionSamplers& samplers) {
+  FixedFunctionLayout l;
+  for (int i = 0; i < 8; ++i)
+    if (samplers.stage[i]) {
+      l.texcoord[i] = l.fog;
+      l.fog += 2;
+    }
+  return l;
+}
+
 void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
-                          const float specular[4], float out[4]) {
+                          const float specular[4], float out[4], const float* const texels[8]) {
   float tfactor[4];
   for (int c = 0; c < 3; ++c)
     tfactor[c] = float((s.texture_factor >> (16 - 8 * c)) & 0xff) / 255.0f;
@@ -281,18 +346,19 @@ void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
   float current[4] = {diffuse[0], diffuse[1], diffuse[2], diffuse[3]};  // CURRENT at stage 0
   for (int i = 0; i < 8 && s.stages[i].color_op != kTopDisable; ++i) {
     const TextureStage& t = s.stages[i];
-    const StageInputs in{diffuse, specular, tfactor, current};
+    const float* texel = texels ? texels[i] : nullptr;
+    const StageInputs in{diffuse, specular, tfactor, current, texel};
     float result[4] = {current[0], current[1], current[2], current[3]};
     float a0[4], a1[4], a2[4];
     // An operation reading the (unbound) texture passes CURRENT through (fixed_function.h).
-    if (!reads_texture(t.color_op, t.color_arg0, t.color_arg1, t.color_arg2)) {
+    if (texel || !reads_texture(t.color_op, t.color_arg0, t.color_arg1, t.color_arg2)) {
       stage_arg(t.color_arg0, in, a0);
       stage_arg(t.color_arg1, in, a1);
       stage_arg(t.color_arg2, in, a2);
       for (int c = 0; c < 3; ++c) result[c] = stage_op(t.color_op, a0, a1, a2, in, c);
     }
     if (t.alpha_op != kTopDisable &&
-        !reads_texture(t.alpha_op, t.alpha_arg0, t.alpha_arg1, t.alpha_arg2)) {
+        (texel || !reads_texture(t.alpha_op, t.alpha_arg0, t.alpha_arg1, t.alpha_arg2))) {
       stage_arg(t.alpha_arg0, in, a0);
       stage_arg(t.alpha_arg1, in, a1);
       stage_arg(t.alpha_arg2, in, a2);
@@ -321,11 +387,13 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
                                                    const FixedFunctionState& s,
                                                    const raster::RasterState& state,
                                                    const raster::FogPlan& fog,
-                                                   const raster::Viewport& viewport) {
+                                                   const raster::Viewport& viewport,
+                                                   const FixedFunctionSamplers& samplers) {
+  const FixedFunctionLayout layout = fixed_function_layout(samplers);
   raster::ShadedVertices sv;
   sv.count = in.count;
   const bool vertex_fog = fog.source == FogSource::Vertex;
-  sv.num_varyings = kFfpFog + (vertex_fog ? 1u : 0u);
+  sv.num_varyings = layout.fog + (vertex_fog ? 1u : 0u);
   sv.position.assign(size_t(in.count) * 4, 0.0f);
   sv.varyings.assign(size_t(in.count) * sv.num_varyings, 0.0f);
   const scene::Mat4 world_view = s.world * s.view;
@@ -360,46 +428,73 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
       out[kFfpSpecular + uint32_t(c)] =
           in.specular ? saturate(in.specular[v * 4 + size_t(c)]) : 0.0f;
     }
+    for (int i = 0; i < 8; ++i) {
+      if (!samplers.stage[i]) continue;
+      const float* uv = in.texcoords[s.stages[i].texcoord_index & 7];
+      out[layout.texcoord[i]] = uv ? uv[v * 2] : 0.0f;
+      out[layout.texcoord[i] + 1] = uv ? uv[v * 2 + 1] : 0.0f;
+    }
     if (vertex_fog)
-      out[kFfpFog] = fixed_function_vertex_fog(state.fog, in.pretransformed, eye_z, eye_distance,
-                                               out[kFfpSpecular + 3]);
+      out[layout.fog] = fixed_function_vertex_fog(state.fog, in.pretransformed, eye_z, eye_distance,
+                                                  out[kFfpSpecular + 3]);
   }
-  raster::append_fog_varyings(fog, &sv);  // pixel fog: clip z and w (or w) after the colours
+  raster::append_fog_varyings(fog, &sv);  // pixel fog: clip z and w (or w) after the rest
   return sv;
 }
 
 raster::PixelShader fixed_function_pixel_stage(const FixedFunctionState& s,
                                                const raster::RasterState& state,
-                                               const raster::FogPlan& fog) {
+                                               const raster::FogPlan& fog,
+                                               const FixedFunctionSamplers& samplers) {
+  const FixedFunctionLayout layout = fixed_function_layout(samplers);
   raster::PixelShader ps;
-  const bool flat = state.shade_mode == raster::ShadeMode::Flat;  // colours only; fog stays smooth
-  for (uint32_t i = 0; i < kFfpFog; ++i) {
+  const bool flat = state.shade_mode == raster::ShadeMode::Flat;  // colours only
+  for (uint32_t i = 0; i < kFfpSpecular + 4; ++i) {
     raster::PixelInput in;
     in.source = flat ? raster::InputSource::Flat : raster::InputSource::Varying;
     in.varying = uint16_t(i);
     ps.inputs.push_back(in);
   }
-  for (int k = 0; k < fog.varyings(); ++k) {
-    raster::PixelInput in;
-    in.varying = uint16_t(kFfpFog + uint32_t(k));
+  for (uint32_t i = kFfpSpecular + 4; i < layout.fog + uint32_t(fog.varyings()); ++i) {
+    raster::PixelInput in;  // texture coordinates and fog: interpolated, also when FLAT
+    in.varying = uint16_t(i);
     ps.inputs.push_back(in);
   }
   ps.num_targets = 1;
-  ps.run = [s, fog](raster::PixelBatch& b, unsigned) {
+  ps.run = [s, fog, samplers, layout](raster::PixelBatch& b, unsigned) {
     const int lanes = b.num_quads * 4;
+    // Each textured stage samples the whole batch at once (implicit LOD from the quads).
+    alignas(64) float texels[8][4][kBatchLanes];
+    for (int i = 0; i < 8; ++i) {
+      if (!samplers.stage[i]) continue;
+      interp::TexRequest req;
+      req.dim = interp::TexDim::Tex2D;
+      req.mode = interp::TexMode::Implicit;
+      req.lanes = lanes;
+      req.coord[0] = b.inputs + size_t(layout.texcoord[i]) * kBatchLanes;
+      req.coord[1] = b.inputs + size_t(layout.texcoord[i] + 1) * kBatchLanes;
+      for (int c = 0; c < 4; ++c) req.out[c] = texels[i][c];
+      samplers.stage[i]->sample(req);
+    }
     for (int l = 0; l < lanes; ++l) {
-      float diffuse[4], specular[4], out[4];
+      float diffuse[4], specular[4], out[4], texel[8][4];
+      const float* texel_of[8] = {};
       for (int c = 0; c < 4; ++c) {
         diffuse[c] = b.inputs[size_t(kFfpDiffuse + uint32_t(c)) * kBatchLanes + size_t(l)];
         specular[c] = b.inputs[size_t(kFfpSpecular + uint32_t(c)) * kBatchLanes + size_t(l)];
       }
-      fixed_function_pixel(s, diffuse, specular, out);
+      for (int i = 0; i < 8; ++i) {
+        if (!samplers.stage[i]) continue;
+        for (int c = 0; c < 4; ++c) texel[i][c] = texels[i][c][l];
+        texel_of[i] = texel[i];
+      }
+      fixed_function_pixel(s, diffuse, specular, out, texel_of);
       for (int c = 0; c < 4; ++c) b.color[size_t(c) * kBatchLanes + size_t(l)] = out[c];
     }
     if (fog.source == FogSource::Off) return;
     const float* fog_in[2] = {
-        b.inputs + size_t(kFfpFog) * kBatchLanes,
-        fog.varyings() > 1 ? b.inputs + size_t(kFfpFog + 1) * kBatchLanes : nullptr};
+        b.inputs + size_t(layout.fog) * kBatchLanes,
+        fog.varyings() > 1 ? b.inputs + size_t(layout.fog + 1) * kBatchLanes : nullptr};
     raster::apply_fog(fog, fog_in, b.color, lanes);
   };
   return ps;
@@ -410,8 +505,8 @@ bool draw_fixed_function(raster::Pipeline& pipeline, const FixedFunctionDraw& d,
   if (!check_fixed_function_state(*d.ffp, loc, diags)) return false;
   const raster::FogPlan fog = fixed_function_fog_plan(*d.ffp, *d.state);
   raster::ShadedVertices sv =
-      fixed_function_vertex_stage(d.vertices, *d.ffp, *d.state, fog, d.viewport);
-  raster::PixelShader ps = fixed_function_pixel_stage(*d.ffp, *d.state, fog);
+      fixed_function_vertex_stage(d.vertices, *d.ffp, *d.state, fog, d.viewport, d.samplers);
+  raster::PixelShader ps = fixed_function_pixel_stage(*d.ffp, *d.state, fog, d.samplers);
   raster::DrawCall dc;
   dc.state = d.state;
   dc.viewport = d.viewport;

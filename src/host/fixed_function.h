@@ -17,11 +17,13 @@
 // BLENDFACTORALPHA, BLENDCURRENTALPHA, the four MODULATE..._ADD... colour operations,
 // MULTIPLYADD and LERP (arg0 first), with the D3DTEXTUREOP formulas; arguments DIFFUSE,
 // CURRENT, TFACTOR, SPECULAR, TEXTURE with the COMPLEMENT and ALPHAREPLICATE modifiers (TEMP,
-// CONSTANT and the texture-alpha, bump and dot-product operations are errors). No texture can
-// be bound (fixed-function texturing is not implemented: a Texture[i] state is an error); a
-// stage whose operation reads TEXTURE with no texture bound passes CURRENT through (fxr's
-// reading: a stage with nothing to sample is skipped; so the default stage 0, MODULATE of
-// TEXTURE and CURRENT, gives the diffuse colour). Then SpecularEnable adds the specular RGB, then
+// CONSTANT and the texture-alpha, bump and dot-product operations are errors). TEXTURE is the
+// 2D texture `Texture[i] = <T>` binds to the stage, sampled with the pass's sampler states
+// `MinFilter[i]`... (D3D9 defaults otherwise) at the coordinate set TexCoordIndex[i] (its
+// low bits; generated coordinates and texture transforms are errors). A stage whose
+// operation reads TEXTURE with no texture bound passes CURRENT through (fxr's reading: a
+// stage with nothing to sample is skipped; so the default stage 0, MODULATE of TEXTURE and
+// CURRENT, gives the diffuse colour). Then SpecularEnable adds the specular RGB, then
 // fog (raster/fog.h).
 #pragma once
 
@@ -32,12 +34,17 @@
 #include "raster/fog.h"
 #include "raster/pipeline.h"
 #include "scene/d3dx_math.h"
+#include "texture/sampler.h"
 
 namespace fxr::host {
 
 struct TextureStage {  // D3DTOP / D3DTA values, D3D9's defaults past stage 0
   uint32_t color_op = 1, color_arg0 = 1, color_arg1 = 2, color_arg2 = 1;
   uint32_t alpha_op = 1, alpha_arg0 = 1, alpha_arg1 = 2, alpha_arg2 = 1;
+  uint32_t texcoord_index = 0;             // D3DTSS_TEXCOORDINDEX (the stage number by default)
+  uint32_t texture_transform_flags = 0;    // D3DTSS_TEXTURETRANSFORMFLAGS (DISABLE)
+  const fx::Parameter* texture = nullptr;  // Texture[i] (null: none bound)
+  texture::SamplerDesc sampler;            // the pass's sampler states [i]
 };
 
 // The fixed-function device state. Like RasterState it persists from pass to pass of a
@@ -53,10 +60,10 @@ struct FixedFunctionState {
   bool specular_enable = false;
   uint32_t texture_factor = 0xffffffff;  // D3DRS_TEXTUREFACTOR
   TextureStage stages[8];
-  const fx::StateValue* bound_texture = nullptr;  // the first Texture[i] state seen (an error)
   FixedFunctionState() {
     stages[0].color_op = 4;  // MODULATE
     stages[0].alpha_op = 2;  // SELECTARG1
+    for (uint32_t i = 0; i < 8; ++i) stages[i].texcoord_index = i;
   }
 };
 
@@ -72,11 +79,22 @@ struct FixedFunctionVertices {
   bool pretransformed = false;
   const float* diffuse = nullptr;
   const float* specular = nullptr;
+  const float* texcoords[8] = {};  // TEXCOORDn, 2 floats per vertex (null: (0, 0))
 };
 
-// Layout of the fixed-function stage's varyings: diffuse r g b a, specular r g b a, then the
-// fog varyings (fog_first; raster/fog.h says how many).
-inline constexpr uint32_t kFfpDiffuse = 0, kFfpSpecular = 4, kFfpFog = 8;
+// The samplers of the stages' textures (null: no texture on that stage). Not owned.
+struct FixedFunctionSamplers {
+  const interp::Sampler* stage[8] = {};
+};
+
+// Layout of the fixed-function stage's varyings: diffuse r g b a, specular r g b a, then (u, v)
+// of every stage that samples a texture, then the fog varyings (raster/fog.h says how many).
+inline constexpr uint32_t kFfpDiffuse = 0, kFfpSpecular = 4;
+struct FixedFunctionLayout {
+  uint32_t texcoord[8] = {};  // first of stage i's (u, v) when samplers.stage[i]
+  uint32_t fog = 8;           // first fog varying
+};
+FixedFunctionLayout fixed_function_layout(const FixedFunctionSamplers& samplers);
 
 // The per-vertex fog factor of the fixed-function vertex stage (fog.h's Vertex source): eye_z
 // the eye-space z, eye_distance the eye-space length, specular_alpha the vertex's.
@@ -88,7 +106,8 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
                                                    const FixedFunctionState& s,
                                                    const raster::RasterState& state,
                                                    const raster::FogPlan& fog,
-                                                   const raster::Viewport& viewport);
+                                                   const raster::Viewport& viewport,
+                                                   const FixedFunctionSamplers& samplers = {});
 
 // Checks that the state is one this path implements; false with an E9005 error at `loc`.
 bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
@@ -96,13 +115,16 @@ bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
 
 // The texture stages and the specular add over one pixel (stage arithmetic as D3D9 defines it,
 // every stage result saturated): diffuse and specular in, colour out (before fog).
+// `texels[i]` is stage i's sampled texture colour, or null when no texture is bound there.
 void fixed_function_pixel(const FixedFunctionState& s, const float diffuse[4],
-                          const float specular[4], float out[4]);
+                          const float specular[4], float out[4],
+                          const float* const texels[8] = nullptr);
 
 // The fixed-function pixel stage as a pixel shader for the rasterizer, fog included.
 raster::PixelShader fixed_function_pixel_stage(const FixedFunctionState& s,
                                                const raster::RasterState& state,
-                                               const raster::FogPlan& fog);
+                                               const raster::FogPlan& fog,
+                                               const FixedFunctionSamplers& samplers = {});
 
 // The fog plan of a fixed-function draw: pixel fog from w when the projection is not affine.
 raster::FogPlan fixed_function_fog_plan(const FixedFunctionState& s,
@@ -114,6 +136,7 @@ struct FixedFunctionDraw {
   const FixedFunctionState* ffp = nullptr;
   const raster::RasterState* state = nullptr;
   FixedFunctionVertices vertices;
+  FixedFunctionSamplers samplers;
   const uint32_t* indices = nullptr;  // null: non-indexed
   uint32_t index_count = 0;
   raster::Viewport viewport;

@@ -249,7 +249,7 @@ const texture::EffectTextures* Renderer::textures_for(const fx::Effect& effect, 
   return textures_.textures.get();
 }
 
-bool Renderer::draw_fixed_function_pass(const fx::PassModel& pass, const DrawItem& item,
+bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
                                         const raster::RasterState& state, const FixedFunctionState& ffp,
                                         fx::Diagnostics& diags, FrameStats* stats) {
   if (settings_.precision == Precision::DoubleReference) {
@@ -265,8 +265,27 @@ bool Renderer::draw_fixed_function_pass(const fx::PassModel& pass, const DrawIte
   d.vertices.position = mesh.positions.empty() ? nullptr : &mesh.positions[0].x;
   d.vertices.diffuse = mesh.colors.empty() ? nullptr : &mesh.colors[0].x;
   d.vertices.specular = mesh.colors1.empty() ? nullptr : &mesh.colors1[0].x;
+  d.vertices.texcoords[0] = mesh.texcoords0.empty() ? nullptr : mesh.texcoords0.data();
+  d.vertices.texcoords[1] = mesh.texcoords1.empty() ? nullptr : mesh.texcoords1.data();
   d.indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
   d.index_count = uint32_t(mesh.indices.empty() ? mesh.vertex_count() : mesh.indices.size());
+  // The textures of the stages that run (up to the first ColorOp DISABLE).
+  std::vector<std::unique_ptr<texture::TextureSampler>> samplers;
+  for (int i = 0; i < 8 && ffp.stages[i].color_op != 1; ++i) {
+    const fx::Parameter* param = ffp.stages[i].texture;
+    if (!param) continue;
+    const texture::EffectTextures* textures = textures_for(effect, diags);
+    if (!textures) return false;
+    std::shared_ptr<const texture::Texture> tex = textures->texture(param);
+    if (!tex) continue;  // a texture parameter without texels: the stage has nothing bound
+    if (tex->type != texture::TextureType::Tex2D) {
+      diags.error("E9005", pass.loc, "pass '" + pass.name + "' binds the non-2D texture '" + param->name +
+                                     "' to fixed-function stage " + std::to_string(i) + "; only 2D textures are implemented");
+      return false;
+    }
+    samplers.push_back(std::make_unique<texture::TextureSampler>(tex, ffp.stages[i].sampler));
+    d.samplers.stage[i] = samplers.back().get();
+  }
   d.viewport = raster::Viewport{0, 0, settings_.width, settings_.height, 0.0f, 1.0f};
   d.target = &target_;
   d.depth_stencil = &depth_;
@@ -283,7 +302,7 @@ bool Renderer::draw_fixed_function_pass(const fx::PassModel& pass, const DrawIte
 bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
                          const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
                          FrameStats* stats, int item_index, int pass_index) {
-  if (!pass.vertex_shader && !pass.pixel_shader) return draw_fixed_function_pass(pass, item, state, ffp, diags, stats);
+  if (!pass.vertex_shader && !pass.pixel_shader) return draw_fixed_function_pass(effect, pass, item, state, ffp, diags, stats);
   if (!pass.vertex_shader || !pass.pixel_shader) {
     diags.error("E9005", pass.loc, "pass '" + pass.name + "' has only one of a vertex and a pixel shader; mixing a "
                                    "shader with the fixed-function pipeline is not implemented");

@@ -130,7 +130,7 @@ class Renderer {
                  const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
                  FrameStats* stats, int item_index = 0, int pass_index = 0);
   // A pass with neither shader: host/fixed_function.h.
-  bool draw_fixed_function_pass(const fx::PassModel& pass, const DrawItem& item, const raster::RasterState& state,
+  bool draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item, const raster::RasterState& state,
                                 const FixedFunctionState& ffp, fx::Diagnostics& diags, FrameStats* stats);
 };
 
