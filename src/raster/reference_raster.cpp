@@ -52,6 +52,35 @@ float input_value(const PixelInput& in, const TriangleSetup& t, const float* con
   return 0.0f;
 }
 
+// One quad through the pixel shader, as both references run it: the SoA inputs the caller
+// fills (input i of lane l at inputs[i * kBatchLanes + l]), the colour and depth outputs.
+struct QuadShading {
+  explicit QuadShading(const PixelShader& shader)
+      : ps(shader),
+        inputs(shader.inputs.size() * kBatchLanes, 0.0f),
+        color(static_cast<size_t>(4 * (shader.num_targets > 1 ? shader.num_targets : 1)) *
+                  kBatchLanes,
+              0.0f),
+        depth(kBatchLanes, 0.0f) {}
+  // Runs the covered lanes `mask`; returns the lanes still live (not discarded).
+  unsigned run(unsigned mask, DrawStats* stats) {
+    PixelBatch b;
+    b.num_quads = 1;
+    b.inputs = inputs.data();
+    b.color = color.data();
+    b.depth = ps.writes_depth ? depth.data() : nullptr;
+    b.live = mask;
+    ps.run(b, 0);
+    ++stats->quads_shaded;
+    return static_cast<unsigned>(b.live) & mask;
+  }
+  // The depth each lane tests: the shader's, or the interpolated `z`.
+  const float* depths(const float* z) const { return ps.writes_depth ? depth.data() : z; }
+
+  const PixelShader& ps;
+  std::vector<float> inputs, color, depth;
+};
+
 // The reference walk, one 2x2 quad at a time over the triangle's bounding box: `f(qx, qy,
 // mask)` for each quad with a covered pixel (bit l: pixel (qx + (l & 1), qy + (l >> 1))).
 // Both references (float and double) walk with it, so they cover the same pixels.
@@ -89,10 +118,7 @@ DrawStats reference_draw(const DrawCall& call, const PipelineConfig& config) {
   const PixelShader& ps = *call.pixel_shader;
   const OutputMergerPlan om = make_output_merger_plan(call);
   const uint32_t nv = call.vertices->num_varyings;
-  std::vector<float> inputs(ps.inputs.size() * kBatchLanes, 0.0f);
-  std::vector<float> color(
-      static_cast<size_t>(4 * (ps.num_targets > 1 ? ps.num_targets : 1)) * kBatchLanes, 0.0f);
-  std::vector<float> depth(kBatchLanes, 0.0f);
+  QuadShading q(ps);
 
   for (const TriangleSetup& t : tris.triangles) {
     const float* v[3] = {vertex_varyings(call, tris, t.vertex[0]),
@@ -106,21 +132,12 @@ DrawStats reference_draw(const DrawCall& call, const PipelineConfig& config) {
         PixelValues p = interpolate(t, x, y);
         z[l] = p.z;
         for (size_t i = 0; i < ps.inputs.size(); ++i) {
-          inputs[i * kBatchLanes + l] = input_value(ps.inputs[i], t, v, flat, nv, p, x, y);
+          q.inputs[i * kBatchLanes + l] = input_value(ps.inputs[i], t, v, flat, nv, p, x, y);
         }
       }
-      PixelBatch b;
-      b.num_quads = 1;
-      b.inputs = inputs.data();
-      b.color = color.data();
-      b.depth = ps.writes_depth ? depth.data() : nullptr;
-      b.live = mask;
-      ps.run(b, 0);
-      ++stats.quads_shaded;
-      unsigned live = static_cast<unsigned>(b.live) & mask;
-      const float* zs = ps.writes_depth ? depth.data() : z;
-      stats.pixels_written +=
-          static_cast<uint64_t>(merge_quad(om, qx, qy, live, color.data(), zs, 0, t.front));
+      const unsigned live = q.run(mask, &stats);
+      stats.pixels_written += static_cast<uint64_t>(
+          merge_quad(om, qx, qy, live, q.color.data(), q.depths(z), 0, t.front));
     });
   }
   return stats;
@@ -270,10 +287,7 @@ DrawStats reference_draw_double(const DrawCall& call, const PipelineConfig& conf
   const PixelShader& ps = *call.pixel_shader;
   const OutputMergerPlan om = make_output_merger_plan(call);
   const size_t ni = ps.inputs.size();
-  std::vector<float> inputs(ni * kBatchLanes, 0.0f);
-  std::vector<float> color(
-      static_cast<size_t>(4 * (ps.num_targets > 1 ? ps.num_targets : 1)) * kBatchLanes, 0.0f);
-  std::vector<float> depth(kBatchLanes, 0.0f);
+  QuadShading q(ps);
   std::vector<double> dinputs(ni * 4, 0.0);
   double dcolor[16];
 
@@ -305,9 +319,9 @@ DrawStats reference_draw_double(const DrawCall& call, const PipelineConfig& conf
         if (exact) barycentrics_double(t, w, x, y, &b1, &b2);
         for (size_t i = 0; i < ni; ++i) {
           const PixelInput& in = ps.inputs[i];
-          inputs[i * kBatchLanes + static_cast<size_t>(l)] =
+          q.inputs[i * kBatchLanes + static_cast<size_t>(l)] =
               input_value(in, t, v, flat, nv, p, x, y);
-          double value = inputs[i * kBatchLanes + static_cast<size_t>(l)];
+          double value = q.inputs[i * kBatchLanes + static_cast<size_t>(l)];
           if (in.source == InputSource::Varying && in.varying < nv) {
             const double a0 = exact ? dvv[0][in.varying] : v[0][in.varying];
             const double a1 = exact ? dvv[1][in.varying] : v[1][in.varying];
@@ -319,17 +333,9 @@ DrawStats reference_draw_double(const DrawCall& call, const PipelineConfig& conf
           dinputs[i * 4 + static_cast<size_t>(l)] = value;
         }
       }
-      PixelBatch b;
-      b.num_quads = 1;
-      b.inputs = inputs.data();
-      b.color = color.data();
-      b.depth = ps.writes_depth ? depth.data() : nullptr;
-      b.live = mask;
-      ps.run(b, 0);
-      ++stats.quads_shaded;
+      const unsigned live = q.run(mask, &stats);
       shader(dinputs.data(), dcolor);
-      unsigned live = static_cast<unsigned>(b.live) & mask;
-      const float* zs = ps.writes_depth ? depth.data() : z;
+      const float* zs = q.depths(z);
       for (int l = 0; l < 4; ++l) {
         if (!(live & (1u << l))) continue;
         const int x = qx + (l & 1), y = qy + (l >> 1);
@@ -339,10 +345,10 @@ DrawStats reference_draw_double(const DrawCall& call, const PipelineConfig& conf
         double before[4];
         for (int c = 0; c < 4; ++c)
           before[c] = om.unorm ? double(rt.unorm8[at + c]) / 255.0 : double(rt.floats[at + c]);
-        const float rgba[4] = {color[static_cast<size_t>(l)],
-                               color[kBatchLanes + static_cast<size_t>(l)],
-                               color[2 * kBatchLanes + static_cast<size_t>(l)],
-                               color[3 * kBatchLanes + static_cast<size_t>(l)]};
+        const float rgba[4] = {q.color[static_cast<size_t>(l)],
+                               q.color[kBatchLanes + static_cast<size_t>(l)],
+                               q.color[2 * kBatchLanes + static_cast<size_t>(l)],
+                               q.color[3 * kBatchLanes + static_cast<size_t>(l)]};
         if (!merge_pixel(om, x, y, rgba, zs[l], t.front)) continue;
         const double drgba[4] = {dcolor[l], dcolor[4 + l], dcolor[8 + l], dcolor[12 + l]};
         store_double(om, x, y, drgba, before);
