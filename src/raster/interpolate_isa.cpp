@@ -26,16 +26,23 @@ void lane_pixels(const QuadRun& run, int32_t* px, int32_t* py) {
 }
 
 // Bits l of lanes [lo, hi) where pass(zq[l], stored[l]) (compared as the format stores them).
+// The compares go to bytes (that loop vectorizes; accumulating bits directly does not), then
+// eight bytes of 0/1 become eight bits with one multiply.
 template <typename Pred>
 uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int hi, bool d32f,
                          Pred pass) {
-  uint64_t bits = 0;
+  alignas(64) uint8_t ok[kBatchLanes] = {};
   if (d32f) {
-    for (int l = lo; l < hi; ++l) {
-      bits |= uint64_t{pass(std::bit_cast<float>(zq[l]), std::bit_cast<float>(stored[l]))} << l;
-    }
+    for (int l = lo; l < hi; ++l)
+      ok[l] = pass(std::bit_cast<float>(zq[l]), std::bit_cast<float>(stored[l]));
   } else {
-    for (int l = lo; l < hi; ++l) bits |= uint64_t{pass(zq[l], stored[l])} << l;
+    for (int l = lo; l < hi; ++l) ok[l] = pass(zq[l], stored[l]);
+  }
+  uint64_t bits = 0;
+  for (int c = lo & ~7; c < hi; c += 8) {
+    uint64_t bytes;
+    std::memcpy(&bytes, ok + c, 8);
+    bits |= ((bytes * 0x0102040810204080ull) >> 56) << c;  // byte i (0 or 1) to bit i
   }
   return bits;
 }
