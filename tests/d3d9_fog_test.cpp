@@ -14,6 +14,7 @@
 #include "api/api_internal.h"
 #include "fxr/fxr.h"
 #include "host/fixed_function.h"
+#include "host/fixed_function_lighting.h"
 #include "raster/fog.h"
 
 namespace {
@@ -50,7 +51,6 @@ technique VertexLinear { pass { Lighting = FALSE; ZEnable = FALSE; CullMode = NO
 technique StartIsEnd { pass { Lighting = FALSE; ZEnable = FALSE; CullMode = NONE;
   FogEnable = TRUE; FogColor = 0xff00ff00; FogStart = 512.0; FogEnd = 512.0;
   FogTableMode = NONE; FogVertexMode = LINEAR; } }
-technique Lit { pass { ZEnable = FALSE; FogEnable = TRUE; } }
 )";
 
 uint32_t rgb_at(const std::vector<uint8_t>& px, int width, int x, int y) {
@@ -115,18 +115,6 @@ TEST(D3D9Cases, FogCase15StartEqualsEndFogsEverything) {
       << std::hex << rgb_at(px, 640, 160, 360);
   EXPECT_TRUE(within(rgb_at(px, 640, 160, 120), 0x00ff00u, 1))
       << std::hex << rgb_at(px, 640, 160, 120);
-}
-
-TEST(D3D9Cases, FixedFunctionLightingIsAClearError) {
-  auto e = fxr::Effect::from_string("fog_test.fx", kCase15);
-  ASSERT_TRUE(e) << e.status().text;
-  auto r = fxr::Renderer::create(case15_options());
-  ASSERT_TRUE(r);
-  fxr::Camera cam;
-  fxr::Status s = r->draw(e.value(), "Lit", quad(-1, -1, 0, 0, 0.1f, {1, 0, 0, 1}, {0, 0, 0, 1}),
-                          fxr::identity(), cam);
-  EXPECT_FALSE(s);
-  EXPECT_NE(s.text.find("fixed-function lighting is not implemented"), std::string::npos) << s.text;
 }
 
 // Case 15 (c) and (d): pre-transformed (XYZRHW) quads, which the effect host cannot feed, drawn
@@ -372,9 +360,6 @@ TEST(FixedFunction, TextureStageZeroAndSpecularAdd) {
   EXPECT_EQ(out[0], 0.625f);
   EXPECT_EQ(out[2], 1.0f);  // saturated
   fxr::fx::Diagnostics diags;
-  EXPECT_FALSE(
-      fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));  // Lighting TRUE
-  s.lighting = false;
   EXPECT_TRUE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
   s.stages[1].color_op = 4;  // MODULATE of TEXTURE (unbound: the stage passes CURRENT) is fine
   EXPECT_TRUE(fxr::host::check_fixed_function_state(s, fxr::fx::SourceLoc{}, diags));
@@ -656,6 +641,145 @@ technique Untextured { pass { CullMode = NONE; ZEnable = FALSE; Lighting = FALSE
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(textured, shader.size() / 4);  // the texture did change most drawn pixels
+}
+
+}  // namespace
+
+namespace {
+
+using fxr::host::FfpLighting;
+
+// One vertex lit with identity transforms: position p, normal n, no vertex colours.
+void lit(const FfpLighting& l, bool specular_enable, std::vector<float> p, std::vector<float> n,
+         float d[4], float s[4], const float* diffuse = nullptr) {
+  fxr::host::LightingFrame f =
+      fxr::host::prepare_lighting(l, fxr::scene::Mat4::identity(), fxr::scene::Mat4::identity());
+  fxr::host::LitVertexInput in;
+  in.position = p.data();
+  in.normal = n.data();
+  in.diffuse = diffuse;
+  fxr::host::light_vertex(l, f, specular_enable, in, d, s);
+}
+
+TEST(FixedFunctionLighting, DirectionalAmbientEmissiveAndMaterialSources) {
+  FfpLighting l;
+  l.ambient[0] = 0.1f, l.ambient[1] = 0.2f, l.ambient[2] = 0.3f;
+  l.material = {{0.5f, 0.25f, 1.0f, 0.75f}, {1, 1, 1, 1}, {0, 0, 0, 0}, {0.125f, 0, 0, 0}, 0};
+  l.lights[0].enable = true;  // the default light: white, directional, pointing along +z
+  float d[4], s[4];
+  lit(l, false, {0, 0, 1}, {0, 0, -1}, d, s);  // facing the light: N.L = 1
+  EXPECT_FLOAT_EQ(d[0], 0.125f + 0.1f + 0.5f);
+  EXPECT_FLOAT_EQ(d[1], 0.2f + 0.25f);
+  EXPECT_EQ(d[2], 1.0f);  // 1.3 saturated
+  EXPECT_EQ(d[3], 0.75f);
+  EXPECT_EQ(s[0], 0.0f);
+  lit(l, false, {0, 0, 1}, {0, 0, 1}, d, s);  // facing away: ambient and emissive only
+  EXPECT_FLOAT_EQ(d[0], 0.125f + 0.1f);
+  EXPECT_FLOAT_EQ(d[2], 0.3f);
+  lit(l, false, {0, 0, 1}, {0, 0.6f, -0.8f}, d, s);  // N.L = 0.8
+  EXPECT_FLOAT_EQ(d[1], 0.2f + 0.25f * 0.8f);
+  // ColorVertex with DiffuseMaterialSource COLOR1: the vertex diffuse replaces Cd.
+  const float vertex_diffuse[4] = {0.0f, 1.0f, 0.0f, 0.5f};
+  lit(l, false, {0, 0, 1}, {0, 0, -1}, d, s, vertex_diffuse);
+  EXPECT_EQ(d[1], 1.0f);  // 0.2 + 1 saturated
+  EXPECT_FLOAT_EQ(d[0], 0.125f + 0.1f);
+  EXPECT_EQ(d[3], 0.5f);
+  l.color_vertex = false;
+  lit(l, false, {0, 0, 1}, {0, 0, -1}, d, s, vertex_diffuse);
+  EXPECT_FLOAT_EQ(d[1], 0.2f + 0.25f);
+}
+
+TEST(FixedFunctionLighting, PointAttenuationRangeAndSpotCone) {
+  FfpLighting l;
+  l.material.diffuse[0] = l.material.diffuse[1] = l.material.diffuse[2] = 1.0f;
+  auto& L = l.lights[0];
+  L.enable = true;
+  L.type = 1;  // point
+  L.position[2] = -2.0f;
+  L.range = 10.0f;
+  L.attenuation[1] = 1.0f;  // 1 / d
+  float d[4], s[4];
+  lit(l, false, {0, 0, 0}, {0, 0, -1}, d, s);
+  EXPECT_FLOAT_EQ(d[0], 0.5f);
+  L.range = 1.5f;  // out of range: no effect at all
+  lit(l, false, {0, 0, 0}, {0, 0, -1}, d, s);
+  EXPECT_EQ(d[0], 0.0f);
+  L.range = 10.0f;
+  L.type = 2;  // spot along +z, umbra 0.4, penumbra 1.2, falloff 2
+  L.theta = 0.4f;
+  L.phi = 1.2f;
+  L.falloff = 2.0f;
+  lit(l, false, {0, 0, 0}, {0, 0, -1}, d, s);  // on the axis: inside the umbra
+  EXPECT_FLOAT_EQ(d[0], 0.5f);
+  const float x = 2.0f * std::tan(0.4f);  // 0.4 rad off the axis: in the penumbra
+  lit(l, false, {x, 0, 0}, {0, 0, -1}, d, s);
+  const double dist = std::sqrt(double(x) * x + 4.0), rho = 2.0 / dist, ndotl = 2.0 / dist;
+  const double spot = std::pow((rho - std::cos(0.6)) / (std::cos(0.2) - std::cos(0.6)), 2.0);
+  EXPECT_NEAR(d[0], ndotl * spot / dist, 1e-6);
+  lit(l, false, {2.0f * std::tan(0.7f), 0, 0}, {0, 0, -1}, d, s);  // outside the penumbra
+  EXPECT_EQ(d[0], 0.0f);
+}
+
+TEST(FixedFunctionLighting, SpecularHalfwayVectorLocalAndInfiniteViewer) {
+  FfpLighting l;
+  l.material.specular[0] = 0.5f;
+  l.material.specular[3] = 0.25f;
+  l.material.power = 8.0f;
+  l.specular_source = 0;  // MATERIAL
+  auto& L = l.lights[0];
+  L.enable = true;
+  L.specular[0] = 1.0f;  // directional along +z: the light comes from the viewer's side
+  float d[4], s[4];
+  lit(l, true, {0, 0, 2}, {0, 0, -1}, d, s);  // H = N: full highlight
+  EXPECT_FLOAT_EQ(s[0], 0.5f);
+  EXPECT_EQ(s[3], 0.25f);
+  lit(l, false, {0, 0, 2}, {0, 0, -1}, d, s);  // SpecularEnable FALSE: none
+  EXPECT_EQ(s[0], 0.0f);
+  // Off-centre vertex: the local viewer sees it at an angle, the infinite viewer does not.
+  lit(l, true, {2, 0, 2}, {0, 0, -1}, d, s);
+  const double h_z = 1.0 + 1.0 / std::sqrt(2.0), h_x = 1.0 / std::sqrt(2.0);
+  const double ndoth = h_z / std::sqrt(h_z * h_z + h_x * h_x);
+  EXPECT_NEAR(s[0], 0.5 * std::pow(ndoth, 8.0), 1e-6);
+  l.local_viewer = false;
+  lit(l, true, {2, 0, 2}, {0, 0, -1}, d, s);
+  EXPECT_FLOAT_EQ(s[0], 0.5f);
+}
+
+// A lit fixed-function pass through the public API: the normal transformed by the inverse
+// transpose of a non-uniform world scale, NormalizeNormals on, a directional light.
+TEST(FixedFunctionLighting, LitPassThroughAnEffect) {
+  const char* kEffect = R"(
+float4x4 Squash = {2, 0, 0, 0,  0, 0.5, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1};
+technique T { pass { CullMode = NONE; ZEnable = FALSE; NormalizeNormals = TRUE; WorldTransform[0] = (Squash);
+  MaterialDiffuse = float4(1, 1, 1, 1); Ambient = float4(0, 0, 0, 0);
+  LightEnable[0] = TRUE; LightType[0] = DIRECTIONAL; LightDiffuse[0] = float4(1, 0.5, 0.25, 1);
+  LightDirection[0] = float3(0, -1, 1); } }
+)";
+  auto e = fxr::Effect::from_string("ffp_lit.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  fxr::RenderOptions o;
+  o.width = 16;
+  o.height = 16;
+  o.float_target = true;
+  auto r = fxr::Renderer::create(o);
+  ASSERT_TRUE(r);
+  // Normal (0, 1, -1) / sqrt 2 in object space; the world scales y by 0.5, so the normal's y
+  // doubles (inverse transpose): camera-space normal norm(0, 2, -1). L = (0, 1, -1) / sqrt 2.
+  const float k = 1.0f / std::sqrt(2.0f);
+  auto m = fxr::Mesh::from_streams(
+      {{"POSITION", 3, {-0.4f, -1, 0.5f, -0.4f, 1, 0.5f, 0.4f, -1, 0.5f, 0.4f, 1, 0.5f}},
+       {"NORMAL", 3, {0, k, -k, 0, k, -k, 0, k, -k, 0, k, -k}}},
+      {0, 1, 2, 2, 1, 3});
+  ASSERT_TRUE(m) << m.status().text;
+  fxr::Camera cam;
+  fxr::Status st = r->draw(e.value(), "T", m.value(), fxr::identity(), cam);
+  ASSERT_TRUE(st) << st.text;
+  const std::vector<float> px = r->rgba_float();
+  const double ndotl = (2.0 + 1.0) / (std::sqrt(5.0) * std::sqrt(2.0));
+  EXPECT_NEAR(px[(8 * 16 + 8) * 4 + 0], ndotl, 1e-6);
+  EXPECT_NEAR(px[(8 * 16 + 8) * 4 + 1], 0.5 * ndotl, 1e-6);
+  EXPECT_NEAR(px[(8 * 16 + 8) * 4 + 2], 0.25 * ndotl, 1e-6);
+  EXPECT_EQ(px[(8 * 16 + 8) * 4 + 3], 1.0f);
 }
 
 }  // namespace

@@ -200,6 +200,7 @@ void apply_fixed_function_states(const fx::PassModel& pass, FixedFunctionState* 
   using fx::StateClass;
   for (const fx::StateValue& sv : pass.states) {
     const fx::StateInfo& info = *sv.info;
+    apply_lighting_state(sv, &s->light);
     if (info.cls == StateClass::Render) {
       if (info.d3d_id == 137) s->lighting = sv.value != 0;
       if (info.d3d_id == 29) s->specular_enable = sv.value != 0;
@@ -300,10 +301,6 @@ bool check_fixed_function_state(const FixedFunctionState& s, fx::SourceLoc loc,
     diags.error("E9005", loc, what);
     return false;
   };
-  if (s.lighting)
-    return fail(
-        "fixed-function lighting is not implemented (set Lighting = FALSE in a pass without "
-        "shaders)");
   // Stages run up to the first with ColorOp DISABLE (D3D9: it disables the stages after it).
   for (int i = 0; i < 8 && s.stages[i].color_op != kTopDisable; ++i) {
     const TextureStage& t = s.stages[i];
@@ -397,6 +394,9 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
   sv.position.assign(size_t(in.count) * 4, 0.0f);
   sv.varyings.assign(size_t(in.count) * sv.num_varyings, 0.0f);
   const scene::Mat4 world_view = s.world * s.view;
+  const bool lit = s.lighting && !in.pretransformed;  // XYZRHW vertices are lit already
+  LightingFrame frame;
+  if (lit) frame = prepare_lighting(s.light, s.world, s.view);
   for (size_t v = 0; v < in.count; ++v) {
     float* pos = &sv.position[v * 4];
     float* out = &sv.varyings[v * sv.num_varyings];
@@ -423,10 +423,28 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
       eye_z = eye.z;
       eye_distance = std::sqrt(eye.x * eye.x + eye.y * eye.y + eye.z * eye.z);
     }
+    float diffuse[4], specular[4];
     for (int c = 0; c < 4; ++c) {
-      out[kFfpDiffuse + uint32_t(c)] = in.diffuse ? saturate(in.diffuse[v * 4 + size_t(c)]) : 1.0f;
-      out[kFfpSpecular + uint32_t(c)] =
-          in.specular ? saturate(in.specular[v * 4 + size_t(c)]) : 0.0f;
+      diffuse[c] = in.diffuse ? saturate(in.diffuse[v * 4 + size_t(c)]) : 1.0f;
+      specular[c] = in.specular ? saturate(in.specular[v * 4 + size_t(c)]) : 0.0f;
+    }
+    const float vertex_specular_alpha = specular[3];  // the fog factor of FogVertexMode NONE
+    if (lit) {
+      LitVertexInput li;
+      li.position = &in.position[v * 3];
+      li.normal = in.normal ? &in.normal[v * 3] : nullptr;
+      li.diffuse = in.diffuse ? diffuse : nullptr;
+      li.specular = in.specular ? specular : nullptr;
+      float lit_diffuse[4], lit_specular[4];
+      light_vertex(s.light, frame, s.specular_enable, li, lit_diffuse, lit_specular);
+      for (int c = 0; c < 4; ++c) {
+        diffuse[c] = lit_diffuse[c];
+        specular[c] = lit_specular[c];
+      }
+    }
+    for (int c = 0; c < 4; ++c) {
+      out[kFfpDiffuse + uint32_t(c)] = diffuse[c];
+      out[kFfpSpecular + uint32_t(c)] = specular[c];
     }
     for (int i = 0; i < 8; ++i) {
       if (!samplers.stage[i]) continue;
@@ -436,7 +454,7 @@ raster::ShadedVertices fixed_function_vertex_stage(const FixedFunctionVertices& 
     }
     if (vertex_fog)
       out[layout.fog] = fixed_function_vertex_fog(state.fog, in.pretransformed, eye_z, eye_distance,
-                                                  out[kFfpSpecular + 3]);
+                                                  vertex_specular_alpha);
   }
   raster::append_fog_varyings(fog, &sv);  // pixel fog: clip z and w (or w) after the rest
   return sv;

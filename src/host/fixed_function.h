@@ -2,9 +2,10 @@
 // draws (Direct3D 9 with no shaders bound).
 //
 // Vertex stage: POSITION times WorldTransform[0] * ViewTransform * ProjectionTransform (row
-// vectors, D3D's order); Lighting must be FALSE (fixed-function lighting is not implemented:
-// a clear error otherwise), so the vertex diffuse (COLOR0, default opaque white) and specular
-// (COLOR1, default 0) pass through, saturated as D3DCOLORs are. Vertex fog (FogTableMode NONE):
+// vectors, D3D's order). Lighting TRUE lights the vertex (host/fixed_function_lighting.h);
+// Lighting FALSE passes the vertex diffuse (COLOR0, default opaque white) and specular
+// (COLOR1, default 0: the defaults the D3D Mobile lighting docs list, Vcd 0xFFFFFFFF and Vcs
+// 0) through, saturated as D3DCOLORs are. Vertex fog (FogTableMode NONE):
 // FogVertexMode's formula of the eye-space z (or the eye distance with RangeFogEnable), or the
 // specular alpha when FogVertexMode is NONE. Pre-transformed vertices (D3DFVF_XYZRHW) are
 // given in screen space with RHW; they are turned into clip space (w = 1 / RHW, so the
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "fx/effect.h"
+#include "host/fixed_function_lighting.h"
 #include "raster/fog.h"
 #include "raster/pipeline.h"
 #include "scene/d3dx_math.h"
@@ -56,7 +58,8 @@ struct FixedFunctionState {
   scene::Mat4 view = scene::Mat4::identity();
   scene::Mat4 projection = scene::Mat4::identity();
   bool projection_set = false;  // ProjectionTransform was set by an effect state
-  bool lighting = true;         // D3D9's default; the fixed-function path needs FALSE
+  bool lighting = true;         // D3D9's default: vertices lit (host/fixed_function_lighting.h)
+  FfpLighting light;            // lights, material and the lighting render states
   bool specular_enable = false;
   uint32_t texture_factor = 0xffffffff;  // D3DRS_TEXTUREFACTOR
   TextureStage stages[8];
@@ -79,6 +82,7 @@ struct FixedFunctionVertices {
   bool pretransformed = false;
   const float* diffuse = nullptr;
   const float* specular = nullptr;
+  const float* normal = nullptr;   // 3 floats per vertex (lighting), null: (0, 0, 0)
   const float* texcoords[8] = {};  // TEXCOORDn, 2 floats per vertex (null: (0, 0))
 };
 

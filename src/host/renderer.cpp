@@ -265,6 +265,7 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
   d.vertices.position = mesh.positions.empty() ? nullptr : &mesh.positions[0].x;
   d.vertices.diffuse = mesh.colors.empty() ? nullptr : &mesh.colors[0].x;
   d.vertices.specular = mesh.colors1.empty() ? nullptr : &mesh.colors1[0].x;
+  d.vertices.normal = mesh.normals.empty() ? nullptr : &mesh.normals[0].x;
   d.vertices.texcoords[0] = mesh.texcoords0.empty() ? nullptr : mesh.texcoords0.data();
   d.vertices.texcoords[1] = mesh.texcoords1.empty() ? nullptr : mesh.texcoords1.data();
   d.indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
