@@ -355,6 +355,34 @@ struct ImageComparison {
 // in size or channel count, E6004 bad options, E6005 the difference image cannot be written.
 Result<ImageComparison> compare_images(const std::string& a, const std::string& b, const CompareOptions& options = {});
 
+// ---- render-to-texture (DXSAS 0.8 scripts) --------------------------------------------------
+// An effect whose technique or passes carry a `Script` annotation draws as the script says
+// (RenderColorTarget0=tex; Clear=Color; Draw=Buffer; ...: docs/api.md, src/host/script.h);
+// its render targets are the texture parameters with semantic RENDERCOLORTARGET or
+// RENDERDEPTHSTENCILTARGET, sized by Dimensions or ViewportRatio, in the annotated Format.
+// Renderer::draw with an empty technique name takes the one the STANDARDSGLOBAL script names.
+struct RenderTargetInfo {
+  std::string name;    // the texture parameter
+  bool depth = false;  // RENDERDEPTHSTENCILTARGET
+  std::string format;  // "A8R8G8B8", "R32F", "D24S8", ...
+  int width = 0, height = 0;
+  int mip_levels = 1;  // levels samplers see (colour targets)
+};
+// The render targets of an effect for a renderer of this size, as a draw would create them.
+// E6040 at the declaration for a bad Format, Dimensions or ViewportRatio.
+Result<std::vector<RenderTargetInfo>> render_targets(const Effect& effect, int width, int height);
+// The render targets of the last scripted effect `renderer` drew, with their contents kept
+// after the draw (empty before any scripted draw).
+std::vector<RenderTargetInfo> render_targets(const Renderer& renderer);
+// A colour target's pixels as samplers read them: RGBA float, row 0 at the top, channels the
+// format lacks filled as Direct3D 9 samples them (R32F -> (r, 1, 1, 1), L8 -> (l, l, l, 1)).
+// A depth target gives its depth in [0, 1] in all four channels. E6042 for an unknown name.
+Result<std::vector<float>> render_target_pixels(const Renderer& renderer, const std::string& name);
+// Writes a render target as an image (as write_color_image: by extension, 8 or 16 bits for
+// PNG, 16 or 32 for EXR; RGB), atomically. E6042 unknown name, E6004 bits, E6005 unwritable.
+Status write_render_target_image(const Renderer& renderer, const std::string& name, const std::string& path,
+                                 int bits = 8);
+
 // Sets the calling thread's float environment as fxr's workers run (round to nearest,
 // denormals flushed); fxr calls it itself where it computes on the caller's thread.
 void set_float_environment();

@@ -9,6 +9,7 @@
 
 #include "api/effect_impl.h"
 #include "api/api_internal.h"
+#include "host/script.h"
 #include "fx/effect.h"
 #include "host/renderer.h"
 #include "interp/machine.h"
@@ -377,7 +378,11 @@ Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& 
                       const Camera& camera, DrawTimings* timings) {
   set_float_environment();
   fx::Effect& fx = *effect.impl()->fx;
-  const fx::TechniqueModel* t = fx.find_technique(technique);
+  fx::Diagnostics d;
+  // Without a name the STANDARDSGLOBAL script's Technique= chooses (host/script.h).
+  const std::string chosen = technique.empty() ? host::script_technique(fx, d) : technique;
+  if (d.has_errors()) return make_status(d, effect.impl()->sm.get());
+  const fx::TechniqueModel* t = fx.find_technique(chosen);
   if (!t) {
     std::string names;
     for (const fx::TechniqueModel& x : fx.techniques()) names += (names.empty() ? "" : ", ") + x.name;
@@ -386,7 +391,6 @@ Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& 
                         effect.impl()->sm->name(1));
   }
   impl_->renderer->set_texture_overrides(effect.impl()->texture_files);
-  fx::Diagnostics d;
   host::FrameStats stats;
   host::Camera cam{to_mat(camera.view), to_mat(camera.projection)};
   bool ok = impl_->renderer->draw(fx, *t, {host::DrawItem{&mesh.impl()->mesh, to_mat(world), {}}}, cam, d, &stats);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "commands.h"
@@ -399,6 +400,21 @@ int run_render(const RenderOptions& o) {
     if (!draw_scene(scene)) return 1;
     Status w = write_color_image(renderer, frame_path(o.output, frame, several), bits, o.alpha);
     if (w && !o.depth.empty()) w = write_depth_image(renderer, frame_path(o.depth, frame, several));
+    if (w && !o.dump_targets.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o.dump_targets, ec);
+      if (ec) {
+        std::fprintf(stderr, "fxr: error E6005: cannot create folder '%s': %s\n", o.dump_targets.c_str(),
+                     ec.message().c_str());
+        return 1;
+      }
+    }
+    if (!o.dump_targets.empty())
+      for (const RenderTargetInfo& t : render_targets(renderer)) {
+        if (!w) break;
+        w = write_render_target_image(renderer, t.name,
+                                      frame_path(o.dump_targets + "/" + t.name + ".png", frame, several));
+      }
     if (!w) {
       print(w);
       return 1;

@@ -33,6 +33,7 @@ struct RenderOptions {
   std::string output;      // '#' runs are replaced by the zero-padded frame number
   int bits = 0;            // 0: 8 for PNG and the like, 32 for EXR
   std::string depth;       // depth buffer: EXR float or a visualised PNG
+  std::string dump_targets;  // folder: every render-target texture as NAME.png after the frame
   std::string frames;      // "A-B" or "N"
   float fps = 30.0f;
   bool alpha = false;

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   r->add_option("--bits", render.bits, "bits per channel: PNG 8 or 16, EXR 16 or 32 (default 8, EXR 32)");
   r->add_flag("--alpha", render.alpha, "write the alpha channel too");
   r->add_option("--depth", render.depth, "also write the depth buffer (EXR: float, else a visualisation)");
+  r->add_option("--dump-targets", render.dump_targets,
+                "also write each render-target texture of a scripted effect as DIR/NAME.png (frames: NAME_####.png)");
   r->add_option("--frames", render.frames, "render frames A-B (or frame N), Time = frame / fps");
   r->add_option("--fps", render.fps, "frames per second for --frames")->default_val(30.0f);
 

@@ -7,6 +7,7 @@
 
 #include "host/fixed_function.h"
 #include "host/reference_render.h"
+#include "host/script.h"
 #include "raster/fog.h"
 #include "interp/approximate.h"
 
@@ -172,36 +173,46 @@ void Renderer::apply_pass_states(const fx::PassModel& pass, raster::RasterState*
   }
 }
 
+Renderer::SavedValues Renderer::bind_item(fx::Effect& effect, const DrawItem& item, const Camera& camera) {
+  // Per-draw parameter values and semantics.
+  SavedValues saved;
+  for (const auto& [name, value] : item.parameters) {
+    fx::Parameter* p = effect.find_parameter(name);
+    if (!p || int(value.size()) != p->type.total_components()) continue;
+    saved.emplace_back(p, p->value);
+    p->value = value;
+  }
+  FrameContext ctx;
+  ctx.world = item.world;
+  ctx.view = camera.view;
+  ctx.projection = camera.projection;
+  ctx.viewport_width = settings_.width;
+  ctx.viewport_height = settings_.height;
+  ctx.time = time;
+  ctx.elapsed = elapsed;
+  ctx.frame = frame;
+  ctx.lights = lights;
+  std::vector<std::string> unknown, warnings;
+  bind_semantics(effect, ctx, &unknown, &warnings);
+  for (const std::string& u : unknown)
+    if (std::find(unknown_semantics.begin(), unknown_semantics.end(), u) == unknown_semantics.end())
+      unknown_semantics.push_back(u);
+  for (const std::string& w : warnings)
+    if (std::find(semantic_warnings.begin(), semantic_warnings.end(), w) == semantic_warnings.end())
+      semantic_warnings.push_back(w);
+  return saved;
+}
+
+void Renderer::restore_item(const SavedValues& saved) {
+  for (auto& [p, v] : saved) p->value = v;
+}
+
 bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, const std::vector<DrawItem>& items,
                     const Camera& camera, fx::Diagnostics& diags, FrameStats* stats) {
+  if (technique_is_scripted(technique)) return draw_scripted(effect, technique, items, camera, diags, stats);
   for (size_t item_index = 0; item_index < items.size(); ++item_index) {
     const DrawItem& item = items[item_index];
-    // Per-draw parameter values and semantics.
-    std::vector<std::pair<fx::Parameter*, std::vector<float>>> saved;
-    for (const auto& [name, value] : item.parameters) {
-      fx::Parameter* p = effect.find_parameter(name);
-      if (!p || int(value.size()) != p->type.total_components()) continue;
-      saved.emplace_back(p, p->value);
-      p->value = value;
-    }
-    FrameContext ctx;
-    ctx.world = item.world;
-    ctx.view = camera.view;
-    ctx.projection = camera.projection;
-    ctx.viewport_width = settings_.width;
-    ctx.viewport_height = settings_.height;
-    ctx.time = time;
-    ctx.elapsed = elapsed;
-    ctx.frame = frame;
-    ctx.lights = lights;
-    std::vector<std::string> unknown, warnings;
-    bind_semantics(effect, ctx, &unknown, &warnings);
-    for (const std::string& u : unknown)
-      if (std::find(unknown_semantics.begin(), unknown_semantics.end(), u) == unknown_semantics.end())
-        unknown_semantics.push_back(u);
-    for (const std::string& w : warnings)
-      if (std::find(semantic_warnings.begin(), semantic_warnings.end(), w) == semantic_warnings.end())
-        semantic_warnings.push_back(w);
+    SavedValues saved = bind_item(effect, item, camera);
     raster::RasterState state;  // device defaults at the start of the technique
     FixedFunctionState ffp;     // and the host's transforms
     ffp.world = item.world;
@@ -217,7 +228,7 @@ bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, con
         break;
       }
     }
-    for (auto& [p, v] : saved) p->value = v;
+    restore_item(saved);
     if (!ok) return false;
   }
   return true;
@@ -339,8 +350,10 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   const texture::EffectTextures* textures = textures_for(effect, diags);
   if (!textures) return false;
   texture::BoundSamplers vs_samplers, ps_samplers;
-  textures->bind(effect, *vs, &vs_samplers, &diags);
-  textures->bind(effect, *ps, &ps_samplers, &diags);
+  const texture::EffectTextures::Written* written =
+      render_targets_ && render_targets_->effect_serial() == effect.serial() ? &render_targets_->textures() : nullptr;
+  textures->bind(effect, *vs, &vs_samplers, &diags, written);
+  textures->bind(effect, *ps, &ps_samplers, &diags, written);
   const interp::Sampler* const* vs_table = vs_samplers.data();
   const interp::Sampler* const* ps_table = ps_samplers.data();
 
@@ -506,14 +519,26 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   auto t2 = std::chrono::steady_clock::now();
   raster::DrawCall dc;
   dc.state = &state;
-  dc.viewport = raster::Viewport{0, 0, settings_.width, settings_.height, 0.0f, 1.0f};
+  raster::RenderTarget* color_target = color_target_ ? color_target_ : &target_;
+  raster::DepthStencil* depth_target = depth_target_ ? depth_target_ : &depth_;
+  if (depth_target->width < color_target->width || depth_target->height < color_target->height) {
+    // Direct3D 9 needs a depth buffer at least the target's size; without one the draw has none.
+    if (!depth_mismatch_warned_)
+      diags.warning("W6041", pass.loc, "pass '" + pass.name + "': the depth buffer (" + std::to_string(depth_target->width) +
+                                           "x" + std::to_string(depth_target->height) + ") is smaller than the render target (" +
+                                           std::to_string(color_target->width) + "x" + std::to_string(color_target->height) +
+                                           "); the pass draws without depth");
+    depth_mismatch_warned_ = true;
+    depth_target = nullptr;
+  }
+  dc.viewport = raster::Viewport{0, 0, color_target->width, color_target->height, 0.0f, 1.0f};
   dc.topology = raster::Topology::TriangleList;
   dc.indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
   dc.index_count = uint32_t(mesh.indices.empty() ? nv : mesh.indices.size());
   dc.vertices = &sv;
   dc.pixel_shader = &pshader;
-  dc.target = &target_;
-  dc.depth_stencil = &depth_;
+  dc.target = color_target;
+  dc.depth_stencil = depth_target;
   raster::DrawStats ds;
   if (settings_.precision == Precision::DoubleReference) {
     ReferenceDraw rd;

@@ -16,6 +16,7 @@
 #include "fx/effect.h"
 #include "host/fixed_function.h"
 #include "host/frame_trace.h"
+#include "host/render_targets.h"
 #include "host/semantics.h"
 #include "interp/machine.h"
 #include "raster/pipeline.h"
@@ -77,7 +78,9 @@ class Renderer {
   raster::DepthStencil& depth() { return depth_; }
   void clear();
   // Draws every item with every pass of `technique` (states persist from pass to pass as on
-  // a D3D9 device between BeginPass calls). False on a compile error (in `diags`).
+  // a D3D9 device between BeginPass calls). False on a compile error (in `diags`). A
+  // technique or pass with a `Script` annotation runs that script instead (host/script.h:
+  // render-to-texture, clears, full-screen quads).
   bool draw(fx::Effect& effect, const fx::TechniqueModel& technique, const std::vector<DrawItem>& items,
             const Camera& camera, fx::Diagnostics& diags, FrameStats* stats = nullptr);
   // Render states of a pass applied on top of `state`.
@@ -104,6 +107,12 @@ class Renderer {
     trace_ = trace;
     traced_draws_ = 0;
   }
+  // The render-target textures of the last scripted effect drawn (null: none yet); they keep
+  // their contents after the draw (host/render_targets.h).
+  const EffectRenderTargets* render_targets() const { return render_targets_.get(); }
+  // Those of `effect`, created for this renderer's size when the effect is not the last one
+  // drawn (null with E6040 diagnostics when a declaration is bad).
+  EffectRenderTargets* render_targets_for(const fx::Effect& effect, fx::Diagnostics& diags);
 
 
  private:
@@ -126,6 +135,24 @@ class Renderer {
     std::shared_ptr<const texture::EffectTextures> textures;
   } textures_;
   const texture::EffectTextures* textures_for(const fx::Effect& effect, fx::Diagnostics& diags);
+  // Render-to-texture (host/script.cpp): the targets draws go to (null: target_, depth_),
+  // the effect's render-target textures and the material ScriptExternal draws the host's
+  // scene with.
+  raster::RenderTarget* color_target_ = nullptr;
+  raster::DepthStencil* depth_target_ = nullptr;
+  bool depth_mismatch_warned_ = false;
+  std::unique_ptr<EffectRenderTargets> render_targets_;
+  std::unique_ptr<fx::Effect> scene_material_;
+  std::shared_ptr<fx::SourceManager> scene_material_sources_;
+  std::shared_ptr<const texture::EffectTextures> scene_material_textures_;
+  friend class ScriptRun;
+  bool draw_scripted(fx::Effect& effect, const fx::TechniqueModel& technique, const std::vector<DrawItem>& items,
+                     const Camera& camera, fx::Diagnostics& diags, FrameStats* stats);
+  using SavedValues = std::vector<std::pair<fx::Parameter*, std::vector<float>>>;
+  // Sets an item's own parameter values and binds the semantics for it; returns the values
+  // it replaced (restore_item puts them back).
+  SavedValues bind_item(fx::Effect& effect, const DrawItem& item, const Camera& camera);
+  static void restore_item(const SavedValues& saved);
   bool draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
                  const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
                  FrameStats* stats, int item_index = 0, int pass_index = 0);

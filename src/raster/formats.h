@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 
 #include "raster/targets.h"
 
@@ -37,6 +38,51 @@ inline float round_to_half(float f) {
   }
   uint32_t r = (a + 0xfffu + ((a >> 13) & 1u)) & ~0x1fffu;  // keep 10 mantissa bits
   return std::bit_cast<float>(sign | r);
+}
+
+inline constexpr float kUnorm16Max = 65535.0f;
+
+// Saturate, then round to nearest 16-bit step, returned as the float it stands for (NaN -> 0).
+inline float round_to_unorm16(float x) {
+  float s = x > 0.0f ? x : 0.0f;
+  s = s < 1.0f ? s : 1.0f;
+  return static_cast<float>(static_cast<uint32_t>(s * kUnorm16Max + 0.5f)) / kUnorm16Max;
+}
+
+// How a float-stored format keeps a channel.
+enum class FloatStore : uint8_t { Float, Half, Unorm16 };
+
+struct ColorFormatInfo {
+  const char* name;       // the D3DFORMAT name without D3DFMT_
+  bool bytes;             // stored in RenderTarget::unorm8 (else floats)
+  bool normalized;        // UNORM: shader colour and blend result saturated to [0, 1]
+  FloatStore store;       // float-stored formats: how each channel is rounded
+  unsigned channels;      // the channels the format has (bit 0 red .. bit 3 alpha)
+  bool luminance;         // L8: red is stored and read back in r, g and b
+};
+
+inline const ColorFormatInfo& color_format_info(ColorFormat f) {
+  static constexpr ColorFormatInfo kInfo[kColorFormatCount] = {
+      {"A8R8G8B8", true, true, FloatStore::Float, 0xf, false},
+      {"A16B16G16R16F", false, false, FloatStore::Half, 0xf, false},
+      {"A32B32G32R32F", false, false, FloatStore::Float, 0xf, false},
+      {"X8R8G8B8", true, true, FloatStore::Float, 0x7, false},
+      {"L8", true, true, FloatStore::Float, 0x1, true},
+      {"A16B16G16R16", false, true, FloatStore::Unorm16, 0xf, false},
+      {"G16R16", false, true, FloatStore::Unorm16, 0x3, false},
+      {"R16F", false, false, FloatStore::Half, 0x1, false},
+      {"G16R16F", false, false, FloatStore::Half, 0x3, false},
+      {"R32F", false, false, FloatStore::Float, 0x1, false},
+      {"G32R32F", false, false, FloatStore::Float, 0x3, false},
+  };
+  return kInfo[static_cast<int>(f)];
+}
+
+// The value a float-stored channel keeps.
+inline float store_float_channel(FloatStore s, float v) {
+  if (s == FloatStore::Half) return round_to_half(v);
+  if (s == FloatStore::Unorm16) return round_to_unorm16(v);
+  return v;
 }
 
 // Depth as the buffer stores it: D24 is round(z * (2^24 - 1)) of z clamped to [0, 1] (in

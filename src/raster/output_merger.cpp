@@ -174,8 +174,12 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
   OutputMergerPlan p;
   p.target = call.target;
   p.depth_stencil = call.depth_stencil;
-  p.unorm = call.target->format == ColorFormat::A8R8G8B8;
-  p.half = call.target->format == ColorFormat::A16B16G16R16F;
+  const ColorFormatInfo& format = color_format_info(call.target->format);
+  const bool rgba8 = call.target->format == ColorFormat::A8R8G8B8;
+  p.unorm = format.bytes;
+  p.saturate = format.normalized;
+  p.store = format.store;
+  p.luminance = format.luminance;
   p.srgb_write = p.unorm && s.srgb_write_enable;
   p.alpha_test = s.alpha_test_enable && s.alpha_func != Cmp::Always;
   p.alpha_func = s.alpha_func;
@@ -211,7 +215,7 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
   p.blend_factor[1] = unorm8_to_float(static_cast<uint8_t>(bf >> 8));
   p.blend_factor[2] = unorm8_to_float(static_cast<uint8_t>(bf));
   p.blend_factor[3] = unorm8_to_float(static_cast<uint8_t>(bf >> 24));
-  p.write_mask = s.color_write_enable & 0xfu;
+  p.write_mask = s.color_write_enable & format.channels;
   p.min_z = call.viewport.min_z;
   p.max_z = call.viewport.max_z <= call.viewport.min_z ? call.viewport.min_z + 0.001f
                                                        : call.viewport.max_z;
@@ -220,15 +224,15 @@ OutputMergerPlan make_output_merger_plan(const DrawCall& call) {
                   s.z_func == Cmp::Greater || s.z_func == Cmp::GreaterEqual;
   p.early_depth = p.depth_test && monotone && !ps.writes_depth && !ps.may_discard &&
                   !p.alpha_test && !p.stencil;
-  p.direct = p.unorm && !p.blend && p.write_mask == 0xf && !p.alpha_test && !p.stencil &&
+  p.direct = rgba8 && !p.blend && p.write_mask == 0xf && !p.alpha_test && !p.stencil &&
              !p.srgb_write;
-  p.batched = p.unorm && !p.stencil && !p.direct;
+  p.batched = rgba8 && !p.stencil && !p.direct;
   return p;
 }
 
 bool merge_pixel(const OutputMergerPlan& p, int x, int y, const float rgba[4], float z, bool front) {
   float s[4];
-  for (int c = 0; c < 4; ++c) s[c] = p.unorm ? saturate(rgba[c]) : rgba[c];
+  for (int c = 0; c < 4; ++c) s[c] = p.saturate ? saturate(rgba[c]) : rgba[c];
 
   if (p.alpha_test && !compare(p.alpha_func, s[3], p.alpha_ref)) return false;
 
@@ -281,9 +285,10 @@ bool merge_pixel(const OutputMergerPlan& p, int x, int y, const float rgba[4], f
       const bool srgb = p.srgb_write && c < 3;
       rt.unorm8[base + c] = srgb ? linear_to_srgb_unorm8(out[c]) : float_to_unorm8(out[c]);
     } else {
-      rt.floats[base + c] = p.half ? round_to_half(out[c]) : out[c];
+      rt.floats[base + c] = store_float_channel(p.store, out[c]);
     }
   }
+  if (p.luminance && (p.write_mask & 1u)) rt.unorm8[base + 1] = rt.unorm8[base + 2] = rt.unorm8[base];
   return true;
 }
 

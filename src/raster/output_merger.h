@@ -32,8 +32,10 @@ DepthQuadFn depth_quad_function(Cmp func, DepthFormat format);
 struct OutputMergerPlan {
   RenderTarget* target = nullptr;
   DepthStencil* depth_stencil = nullptr;
-  bool unorm = true;         // A8R8G8B8: shader colour saturated, stored as unorm8
-  bool half = false;         // A16B16G16R16F: stored rounded to half
+  bool unorm = true;         // an 8-bit target (A8R8G8B8, X8R8G8B8, L8): stored as unorm8
+  bool saturate = true;      // a UNORM format: shader colour saturated (and so the blend)
+  FloatStore store = FloatStore::Float;  // float-stored targets: how channels are rounded
+  bool luminance = false;    // L8: red stored, copied to green and blue
   bool alpha_test = false;
   Cmp alpha_func = Cmp::Always;
   float alpha_ref = 0.0f;    // AlphaRef / 255
@@ -49,17 +51,17 @@ struct OutputMergerPlan {
   Blend src = Blend::One, dest = Blend::Zero, src_alpha = Blend::One, dest_alpha = Blend::Zero;
   BlendOp op = BlendOp::Add, op_alpha = BlendOp::Add;
   float blend_factor[4] = {1, 1, 1, 1};  // r g b a
-  uint32_t write_mask = 0xf;             // bit 0 red .. bit 3 alpha
+  uint32_t write_mask = 0xf;             // bit 0 red .. bit 3 alpha (only the format's channels)
   float min_z = 0.0f, max_z = 1.0f;      // viewport depth range (max fixed up)
   // Early depth rejection is allowed: a pixel failing the depth test before shading would
   // fail it after shading too (pipeline.h), and failing has no other effect.
   bool early_depth = false;
   DepthQuadFn depth_quad = nullptr;  // when depth_test
-  // Unorm8 target, no blending, all channels written, no alpha or stencil test: merge_batch
+  // A8R8G8B8 target, no blending, all channels written, no alpha or stencil test: merge_batch
   // takes a direct path (same results as merge_pixel, which the reference uses: the tests
   // compare the two).
   bool direct = false;
-  // Unorm8 target without stencil, otherwise any state: merge_batch takes the batched path of
+  // A8R8G8B8 target without stencil, otherwise any state: merge_batch takes the batched path of
   // blend_batch.cpp (same results as merge_pixel; compared by the tests).
   bool batched = false;
   interp::Isa isa = interp::Isa::Generic;  // which build of the batched kernel runs

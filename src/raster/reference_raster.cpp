@@ -221,7 +221,7 @@ void store_double(const OutputMergerPlan& p, int x, int y, const double rgba[4],
       (static_cast<size_t>(y) * static_cast<size_t>(rt.width) + static_cast<size_t>(x)) * 4;
   double s[4], d[4], out[4];
   for (int c = 0; c < 4; ++c) {
-    s[c] = p.unorm ? saturate_double(rgba[c]) : rgba[c];
+    s[c] = p.saturate ? saturate_double(rgba[c]) : rgba[c];
     d[c] = before[c];
   }
   for (int c = 0; c < 4; ++c) {
@@ -240,9 +240,10 @@ void store_double(const OutputMergerPlan& p, int x, int y, const double rgba[4],
       rt.unorm8[base + c] = static_cast<uint8_t>(saturate_double(out[c]) * 255.0 + 0.5);
     } else {
       float f = static_cast<float>(out[c]);
-      rt.floats[base + c] = p.half ? round_to_half(f) : f;
+      rt.floats[base + c] = store_float_channel(p.store, f);
     }
   }
+  if (p.luminance && (p.write_mask & 1u)) rt.unorm8[base + 1] = rt.unorm8[base + 2] = rt.unorm8[base];
 }
 
 // Perspective-correct barycentrics (weights of vertices 1 and 2) of pixel (x, y) in double,

@@ -15,32 +15,43 @@ size_t pixel_count(int w, int h) {
 
 RenderTarget::RenderTarget(int w, int h, ColorFormat f) : width(w), height(h), format(f) {
   size_t n = pixel_count(w, h) * 4;
-  if (f == ColorFormat::A8R8G8B8) {
+  // Channels the format lacks hold what Direct3D 9 reads for them (1) from the start.
+  const ColorFormatInfo& info = color_format_info(f);
+  if (info.bytes) {
     unorm8.assign(n, 0);
+    for (size_t i = 0; i < n; ++i)
+      if (!(info.channels & (1u << (i & 3))) && !(info.luminance && (i & 3) < 3)) unorm8[i] = 255;
   } else {
     floats.assign(n, 0.0f);
+    for (size_t i = 0; i < n; ++i)
+      if (!(info.channels & (1u << (i & 3)))) floats[i] = 1.0f;
   }
 }
 
 void RenderTarget::clear(const float rgba[4]) {
-  if (format == ColorFormat::A8R8G8B8) {
+  const ColorFormatInfo& info = color_format_info(format);
+  float src[4];
+  for (int c = 0; c < 4; ++c) src[c] = rgba[c];
+  if (info.luminance) src[1] = src[2] = src[0];  // L takes the clear colour's red
+  if (info.bytes) {
     uint8_t v[4];
-    for (int c = 0; c < 4; ++c) v[c] = float_to_unorm8(rgba[c]);
+    for (int c = 0; c < 4; ++c) {
+      const bool kept = (info.channels & (1u << c)) || (info.luminance && c < 3);
+      v[c] = kept ? float_to_unorm8(src[c]) : uint8_t{255};
+    }
     for (size_t i = 0; i + 4 <= unorm8.size(); i += 4) std::copy(v, v + 4, unorm8.begin() + i);
     return;
   }
   float v[4];
-  for (int c = 0; c < 4; ++c) {
-    v[c] = format == ColorFormat::A16B16G16R16F ? round_to_half(rgba[c]) : rgba[c];
-  }
+  for (int c = 0; c < 4; ++c)
+    v[c] = info.channels & (1u << c) ? store_float_channel(info.store, src[c]) : 1.0f;
   for (size_t i = 0; i + 4 <= floats.size(); i += 4) std::copy(v, v + 4, floats.begin() + i);
 }
 
 void RenderTarget::read(int x, int y, float rgba[4]) const {
   size_t i = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
-  for (int c = 0; c < 4; ++c) {
-    rgba[c] = format == ColorFormat::A8R8G8B8 ? unorm8_to_float(unorm8[i + c]) : floats[i + c];
-  }
+  const bool bytes = color_format_info(format).bytes;
+  for (int c = 0; c < 4; ++c) rgba[c] = bytes ? unorm8_to_float(unorm8[i + c]) : floats[i + c];
 }
 
 DepthStencil::DepthStencil(int w, int h, DepthFormat f) : width(w), height(h), format(f) {

@@ -6,11 +6,23 @@
 
 namespace fxr::raster {
 
+// Colour formats a target can have (D3DFORMAT names). Every pixel stores four channels r g b a;
+// a channel the format lacks holds the value Direct3D 9 samples for it (1; L8 repeats L in
+// r, g and b) and is never written, so reading a target back as a texture is a copy.
 enum class ColorFormat : uint8_t {
   A8R8G8B8,       // UNORM8, float -> unorm with round-to-nearest; stored r,g,b,a bytes
   A16B16G16R16F,  // half floats (stored here as float rounded to half precision)
   A32B32G32R32F,  // full floats, no clamping
+  X8R8G8B8,       // UNORM8 r g b; alpha reads 1
+  L8,             // UNORM8 luminance, written from red; reads (L, L, L, 1)
+  A16B16G16R16,   // UNORM16, four channels
+  G16R16,         // UNORM16 r g; reads (r, g, 1, 1)
+  R16F,           // half r; reads (r, 1, 1, 1)
+  G16R16F,        // half r g; reads (r, g, 1, 1)
+  R32F,           // float r; reads (r, 1, 1, 1)
+  G32R32F,        // float r g; reads (r, g, 1, 1)
 };
+inline constexpr int kColorFormatCount = 11;
 enum class DepthFormat : uint8_t {
   D24S8,  // depth quantised to 24-bit unorm (round to nearest), 8-bit stencil
   D32F,   // depth kept as float
@@ -19,11 +31,12 @@ enum class DepthFormat : uint8_t {
 struct RenderTarget {
   int width = 0, height = 0;
   ColorFormat format = ColorFormat::A8R8G8B8;
-  std::vector<uint8_t> unorm8;  // A8R8G8B8: 4 bytes per pixel, r g b a
-  std::vector<float> floats;    // float formats: 4 floats per pixel, r g b a
+  std::vector<uint8_t> unorm8;  // 8-bit formats: 4 bytes per pixel, r g b a
+  std::vector<float> floats;    // the others: 4 floats per pixel, r g b a
 
   RenderTarget() = default;
   RenderTarget(int w, int h, ColorFormat f);
+  // Writes the format's channels of every pixel (converted as the output merger stores them).
   void clear(const float rgba[4]);
   // The stored colour of pixel (x, y) as float (unorm8 divided by 255).
   void read(int x, int y, float rgba[4]) const;

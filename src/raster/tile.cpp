@@ -320,8 +320,8 @@ void prefetch_tile(const TileContext& ctx, const Rect& rect) {
   const int x0 = rect.left, x1 = std::min(rect.right, rt.width);
   const int y1 = std::min(rect.bottom, rt.height);
   if (x0 >= x1) return;
-  const size_t bpp = rt.format == ColorFormat::A8R8G8B8 ? 4 : 16;
-  const uint8_t* color = rt.format == ColorFormat::A8R8G8B8
+  const size_t bpp = om.unorm ? 4 : 16;
+  const uint8_t* color = om.unorm
                              ? rt.unorm8.data()
                              : reinterpret_cast<const uint8_t*>(rt.floats.data());
   const DepthStencil* ds = om.depth_test || om.stencil ? om.depth_stencil : nullptr;

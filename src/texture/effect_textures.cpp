@@ -360,13 +360,21 @@ std::string EffectTextures::source(const fx::Parameter* p) const {
 }
 
 void EffectTextures::bind(const fx::Effect& effect, const fx::LoweredShader& shader, BoundSamplers* out,
-                          fx::Diagnostics* warnings) const {
+                          fx::Diagnostics* warnings, const Written* written) const {
   out->owned.clear();
   out->table.assign(std::max<size_t>(shader.samplers.size(), shader.program.num_samplers), nullptr);
   for (size_t i = 0; i < shader.samplers.size(); ++i) {
     const fx::VarDecl* s = shader.samplers[i];
     ResolvedSampler rs = resolve_sampler(effect, s);
-    std::shared_ptr<const Texture> tex = texture(rs.texture);
+    std::shared_ptr<const Texture> tex;
+    bool rendered = false;  // a render target's contents: changes from draw to draw
+    if (written && rs.texture) {
+      if (auto it = written->find(rs.texture->decl); it != written->end()) {
+        tex = it->second;
+        rendered = true;
+      }
+    }
+    if (!rendered) tex = texture(rs.texture);
     auto warn_once = [&](const std::string& code, const std::string& msg) {
       std::lock_guard<std::mutex> lock(mu_);
       if (!warnings || std::find(warned_.begin(), warned_.end(), s) != warned_.end()) return;
@@ -386,7 +394,9 @@ void EffectTextures::bind(const fx::Effect& effect, const fx::LoweredShader& sha
         (flat_s && tex->type != TextureType::Tex2D))
       warn_once("W6021", "sampler " + in_quotes(s->name) + " (" + s->type.str() + ") samples the " +
                              texture_type_name(tex->type) + " texture " + in_quotes(rs.texture->name));
-    if (rs.desc.srgb_texture && tex->srgb_readable && !tex->srgb_decoded) {
+    if (rs.desc.srgb_texture && tex->srgb_readable && !tex->srgb_decoded && rendered) {
+      tex = decode_srgb(tex);  // not cached: the cache is keyed by address, contents change
+    } else if (rs.desc.srgb_texture && tex->srgb_readable && !tex->srgb_decoded) {
       std::lock_guard<std::mutex> lock(mu_);
       auto& dec = srgb_[tex.get()];
       if (!dec) dec = decode_srgb(tex);

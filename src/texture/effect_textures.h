@@ -78,10 +78,13 @@ class EffectTextures {
   // Where the texels of a parameter came from ("file", "function", "" if none).
   std::string source(const fx::Parameter* p) const;
 
+  // Textures written by rendering (render targets), by texture parameter; they take the
+  // place of the parameter's own texture.
+  using Written = std::map<const fx::VarDecl*, std::shared_ptr<const Texture>>;
   // Builds the samplers of a compiled shader with the states' current values. Warns once per
   // texture parameter that has no texture (W6020).
   void bind(const fx::Effect& effect, const fx::LoweredShader& shader, BoundSamplers* out,
-            fx::Diagnostics* warnings = nullptr) const;
+            fx::Diagnostics* warnings = nullptr, const Written* written = nullptr) const;
 
  private:
   struct Entry {
