@@ -19,7 +19,8 @@ int run_info(const InfoOptions& o) {
   auto effect = Effect::from_file(o.effect, lo);
   std::fputs(effect.status().text.c_str(), stderr);
   if (!effect) return 1;
-  std::fputs(effect->describe(o.json ? DescribeFormat::Json : DescribeFormat::Text).c_str(), stdout);
+  std::fputs(effect->describe(o.json ? DescribeFormat::Json : DescribeFormat::Text).c_str(),
+             stdout);
   if (o.json) return 0;
   // The render targets a script draws into, sized for `fxr render`'s default 512x512.
   auto targets = render_targets(effect.value(), 512, 512);
@@ -28,8 +29,9 @@ int run_info(const InfoOptions& o) {
   if (targets->empty()) return 0;
   std::printf("\nrender targets (for a 512x512 viewport):\n");
   for (const RenderTargetInfo& t : targets.value())
-    std::printf("  %s: %s %s %dx%d%s\n", t.name.c_str(), t.depth ? "depth" : "colour", t.format.c_str(), t.width,
-                t.height, t.depth ? "" : (", " + std::to_string(t.mip_levels) + " level(s)").c_str());
+    std::printf("  %s: %s %s %dx%d%s\n", t.name.c_str(), t.depth ? "depth" : "colour",
+                t.format.c_str(), t.width, t.height,
+                t.depth ? "" : (", " + std::to_string(t.mip_levels) + " level(s)").c_str());
   return 0;
 }
 
