@@ -612,8 +612,8 @@ technique T { pass { CullMode = None; VertexShader = compile vs_2_0 VS(); PixelS
     failed_list += "\n  " + entry.path().filename().string() + " " + code + ": " + message;
   }
   // Measured: 43 scripted effects; 38 render. The rest, each with a clear error: shadow-map
-  // depth formats (D24S8_SHADOWMAP, E6040: 2), passes without shaders (fixed function,
-  // E9005: 2), multiple render targets (E9006: 1).
+  // depth formats (D24S8_SHADOWMAP, E6040: 2), passes with only one of the two shaders (E9005:
+  // 2), multiple render targets (E9006: 1).
   EXPECT_EQ(scripted, 43);
   EXPECT_GE(rendered, 38) << "failed:" << failed_list;
   // All but paint_brush.fx (it paints where a mouse drags; without one it shows its clear).

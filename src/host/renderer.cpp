@@ -289,6 +289,10 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
     const texture::EffectTextures* textures = textures_for(effect, diags);
     if (!textures) return false;
     std::shared_ptr<const texture::Texture> tex = textures->texture(param);
+    if (render_targets_ && render_targets_->effect_serial() == effect.serial()) {  // a render target's contents
+      const auto& written = render_targets_->textures();
+      if (auto it = written.find(param->decl); it != written.end()) tex = it->second;
+    }
     if (!tex) continue;  // a texture parameter without texels: the stage has nothing bound
     if (tex->type != texture::TextureType::Tex2D) {
       diags.error("E9005", pass.loc, "pass '" + pass.name + "' binds the non-2D texture '" + param->name +
@@ -298,9 +302,12 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
     samplers.push_back(std::make_unique<texture::TextureSampler>(tex, ffp.stages[i].sampler));
     d.samplers.stage[i] = samplers.back().get();
   }
-  d.viewport = raster::Viewport{0, 0, settings_.width, settings_.height, 0.0f, 1.0f};
-  d.target = &target_;
-  d.depth_stencil = &depth_;
+  // The script's targets when one is set (host/script.h); a depth buffer smaller than the
+  // target is not used (as in draw_pass).
+  d.target = color_target_ ? color_target_ : &target_;
+  d.depth_stencil = depth_target_ ? depth_target_ : &depth_;
+  if (d.depth_stencil->width < d.target->width || d.depth_stencil->height < d.target->height) d.depth_stencil = nullptr;
+  d.viewport = raster::Viewport{0, 0, d.target->width, d.target->height, 0.0f, 1.0f};
   auto t0 = std::chrono::steady_clock::now();
   raster::DrawStats ds;
   if (!draw_fixed_function(pipeline_, d, pass.loc, diags, &ds)) return false;

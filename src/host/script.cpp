@@ -189,6 +189,7 @@ class ScriptRun {
   FrameStats* stats_;
   EffectRenderTargets& targets_;
   raster::RasterState state_;  // device defaults at the start, then pass after pass
+  FixedFunctionState ffp_;     // likewise; the transforms set per draw
   float clear_color_[4];
   float clear_depth_ = 1.0f;
   uint8_t clear_stencil_ = 0;
@@ -214,6 +215,7 @@ class ScriptRun {
 
   bool run_pass(const fx::PassModel& pass) {
     Renderer::apply_pass_states(pass, &state_);
+    apply_fixed_function_states(pass, &ffp_);
     const fx::AnnotationValue* script = script_annotation(pass.annotations);
     bool ok;
     if (!script) {
@@ -308,7 +310,7 @@ class ScriptRun {
         if (arg == "geometry" || arg == "scene") {
           if (!draw_geometry(*pass)) return false;
         } else if (arg == "buffer") {
-          if (!draw_item(*pass, quad_, 0)) return false;
+          if (!draw_item(*pass, quad_, 0, true)) return false;
         } else {
           return fail("E6042", where, c, "Draw takes Geometry, Scene or Buffer");
         }
@@ -370,10 +372,16 @@ class ScriptRun {
 
   std::vector<int> loop_index_, loop_count_;
 
-  bool draw_item(const fx::PassModel& pass, const DrawItem& item, int item_index) {
+  // `screen`: the full-screen quad, already in clip space (fixed-function passes draw it
+  // with identity transforms).
+  bool draw_item(const fx::PassModel& pass, const DrawItem& item, int item_index,
+                 bool screen = false) {
     Renderer::SavedValues saved = r_.bind_item(effect_, item, camera_);
+    ffp_.world = item.world;
+    ffp_.view = screen ? scene::Mat4::identity() : camera_.view;
+    ffp_.projection = screen ? scene::Mat4::identity() : camera_.projection;
     const bool ok =
-        r_.draw_pass(effect_, pass, item, state_, diags_, stats_, item_index, pass_index_);
+        r_.draw_pass(effect_, pass, item, state_, ffp_, diags_, stats_, item_index, pass_index_);
     Renderer::restore_item(saved);
     if (color_) color_->written = true;
     ++draws_;
@@ -406,11 +414,12 @@ class ScriptRun {
     raster::RasterState state;
     const fx::PassModel& pass = m.techniques()[0].passes[0];
     Renderer::apply_pass_states(pass, &state);
+    const FixedFunctionState no_ffp;  // the material has shaders
     bool ok = true;
     for (size_t i = 0; ok && i < items_.size(); ++i) {
       Renderer::SavedValues saved =
           r_.bind_item(m, DrawItem{items_[i].mesh, items_[i].world, {}}, camera_);
-      ok = r_.draw_pass(m, pass, items_[i], state, diags_, stats_, int(i), pass_index_);
+      ok = r_.draw_pass(m, pass, items_[i], state, no_ffp, diags_, stats_, int(i), pass_index_);
       Renderer::restore_item(saved);
     }
     r_.textures_ = saved_textures;
