@@ -16,6 +16,7 @@
 #include "host/fixed_function.h"
 #include "host/fixed_function_lighting.h"
 #include "raster/fog.h"
+#include "raster/reference_raster.h"
 
 namespace {
 
@@ -448,6 +449,8 @@ technique T { pass { Lighting = FALSE; CullMode = NONE; ZEnable = FALSE;
 // function), byte-identical for threads 1, 2, 3, several tile sizes and every SIMD width.
 TEST(FogDeterminism, IdenticalForAnyThreadCountTileSizeAndSimd) {
   const char* kEffect = R"(
+texture Tex < string Function = "Fill"; int Width = 16; int Height = 16; >;
+float4 Fill(float2 uv : POSITION, float2 texel : PSIZE) : COLOR { return float4(uv, 1 - uv.x * uv.y, 1); }
 struct V { float4 pos : POSITION; float4 c : COLOR0; float fog : FOG; };
 V VS(float4 p : POSITION, float4 c : COLOR0) { V o; o.pos = float4(p.xy, p.z, 1); o.c = c; o.fog = c.g; return o; }
 float4 PS(float4 c : COLOR0) : COLOR { return c; }
@@ -459,19 +462,28 @@ technique Vertex { pass { COMMON
   VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
 technique Fixed { pass { COMMON Lighting = FALSE; FogVertexMode = LINEAR; FogStart = 0.1; FogEnd = 0.9;
   SpecularEnable = TRUE; } }
+technique Lit { pass { COMMON FogTableMode = LINEAR; FogStart = 0.2; FogEnd = 0.8;
+  MaterialDiffuse = float4(0.8, 0.6, 0.4, 0.7); LightEnable[0] = TRUE; LightDirection[0] = float3(0.3, -0.5, 1);
+  Texture[0] = <Tex>; MinFilter[0] = LINEAR; MagFilter[0] = LINEAR; } }
 )";
   auto e = fxr::Effect::from_string("fog_determinism.fx", kEffect);
   ASSERT_TRUE(e) << e.status().text;
   std::mt19937 rng(77);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> pos, col, spec;
-  for (int i = 0; i < 600 * 3; ++i) {
+  std::vector<float> pos, col, spec, nrm, uv;
+  for (int i = 0; i < 300 * 3; ++i) {
     pos.insert(pos.end(), {u(rng) * 2.4f - 1.2f, u(rng) * 2.4f - 1.2f, u(rng)});
+    nrm.insert(nrm.end(), {u(rng) - 0.5f, u(rng) - 0.5f, -u(rng)});
+    uv.insert(uv.end(), {u(rng) * 3 - 1, u(rng) * 3 - 1});
     col.insert(col.end(), {u(rng), u(rng), u(rng), u(rng)});
     spec.insert(spec.end(), {u(rng) * 0.3f, u(rng) * 0.3f, u(rng) * 0.3f, u(rng)});
   }
-  auto m =
-      fxr::Mesh::from_streams({{"POSITION", 3, pos}, {"COLOR0", 4, col}, {"COLOR1", 4, spec}}, {});
+  auto m = fxr::Mesh::from_streams({{"POSITION", 3, pos},
+                                    {"COLOR0", 4, col},
+                                    {"COLOR1", 4, spec},
+                                    {"NORMAL", 3, nrm},
+                                    {"TEXCOORD0", 2, uv}},
+                                   {});
   ASSERT_TRUE(m) << m.status().text;
   auto render = [&](unsigned threads, int tile, fxr::Simd simd) {
     fxr::RenderOptions o;
@@ -483,7 +495,7 @@ technique Fixed { pass { COMMON Lighting = FALSE; FogVertexMode = LINEAR; FogSta
     auto r = fxr::Renderer::create(o);
     EXPECT_TRUE(r);
     fxr::Camera cam;
-    for (const char* t : {"Table", "Vertex", "Fixed"}) {
+    for (const char* t : {"Table", "Vertex", "Fixed", "Lit"}) {
       fxr::Status s = r->draw(e.value(), t, m.value(), fxr::identity(), cam);
       EXPECT_TRUE(s) << t << ": " << s.text;
     }
@@ -780,6 +792,74 @@ technique T { pass { CullMode = NONE; ZEnable = FALSE; NormalizeNormals = TRUE; 
   EXPECT_NEAR(px[(8 * 16 + 8) * 4 + 1], 0.5 * ndotl, 1e-6);
   EXPECT_NEAR(px[(8 * 16 + 8) * 4 + 2], 0.25 * ndotl, 1e-6);
   EXPECT_EQ(px[(8 * 16 + 8) * 4 + 3], 1.0f);
+}
+
+}  // namespace
+
+namespace {
+
+// The binning rasterizer and the scalar reference rasterizer agree bit for bit on fogged
+// fixed-function draws (pixel fog from z and from w, vertex fog), overlapping and blended.
+TEST(FogReference, FastMatchesScalarReferenceBitForBit) {
+  using namespace fxr;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> pos, col;
+  for (int i = 0; i < 300 * 3; ++i) {
+    pos.insert(pos.end(), {u(rng) * 2.4f - 1.2f, u(rng) * 2.4f - 1.2f, u(rng)});
+    col.insert(col.end(), {u(rng), u(rng), u(rng), u(rng)});
+  }
+  host::FixedFunctionVertices in{uint32_t(pos.size() / 3), pos.data(), false, col.data(),
+                                 col.data()};
+  raster::RasterState st;
+  st.cull_mode = raster::Cull::None;
+  st.alpha_blend_enable = true;
+  st.src_blend = raster::Blend::SrcAlpha;
+  st.dest_blend = raster::Blend::InvSrcAlpha;
+  st.fog.enable = true;
+  st.fog.color = 0x00208040;
+  st.fog.start = 0.1f;
+  st.fog.end = 0.9f;
+  const raster::Viewport vp{0, 0, 96, 80, 0.0f, 1.0f};
+  int drawn = 0;
+  for (int variant = 0; variant < 3; ++variant) {
+    host::FixedFunctionState ffp;
+    ffp.lighting = false;
+    st.fog.table_mode = variant == 2 ? FogMode::None : FogMode::Exp2;
+    st.fog.vertex_mode = FogMode::Linear;
+    if (variant == 1) ffp.projection.m[2][3] = 0.5f;  // not affine: w fog
+    const raster::FogPlan fog = host::fixed_function_fog_plan(ffp, st);
+    EXPECT_EQ(fog.source, variant == 0   ? FogSource::PixelZ
+                          : variant == 1 ? FogSource::PixelW
+                                         : FogSource::Vertex);
+    raster::ShadedVertices sv = host::fixed_function_vertex_stage(in, ffp, st, fog, vp);
+    raster::PixelShader ps = host::fixed_function_pixel_stage(ffp, st, fog);
+    std::vector<uint8_t> images[2];
+    for (int fast = 0; fast < 2; ++fast) {
+      raster::RenderTarget rt(96, 80, raster::ColorFormat::A8R8G8B8);
+      const float clear[4] = {0.1f, 0.2f, 0.3f, 1.0f};
+      rt.clear(clear);
+      raster::DrawCall dc;
+      dc.state = &st;
+      dc.viewport = vp;
+      dc.vertices = &sv;
+      dc.index_count = sv.count;
+      dc.pixel_shader = &ps;
+      dc.target = &rt;
+      raster::PipelineConfig cfg{2, 16, false, interp::best_isa()};
+      raster::DrawStats ds;
+      if (fast) {
+        raster::Pipeline p(cfg);
+        ds = p.draw(dc);
+      } else {
+        ds = raster::reference_draw(dc, cfg);
+      }
+      drawn += ds.pixels_written > 1000;
+      images[fast] = rt.unorm8;
+    }
+    EXPECT_TRUE(images[0] == images[1]) << "variant " << variant;
+  }
+  EXPECT_EQ(drawn, 6);
 }
 
 }  // namespace
