@@ -94,6 +94,78 @@ technique Main < string Script = "RenderColorTarget0=Target; Pass=Write; RenderC
   EXPECT_EQ(target.value()[(3 * 16 + 5) * 4 + 1], 3.0f / 255.0f);
 }
 
+// MipLevels = 0: the levels below 0 are the box filter of what was drawn. A 2x2 target with
+// one white texel reads 0.25 at level 1; with MipLevels = 1 level 1 does not exist and the
+// same fetch reads level 0's texel (clamped to the last level).
+TEST(RenderToTexture, MipLevelsAreRebuiltFromTheDrawnLevel) {
+  const char* kEffect = R"(
+texture Target : RENDERCOLORTARGET < float2 Dimensions = {2, 2}; int MipLevels = LEVELS; >;
+sampler TargetSampler = sampler_state { Texture = <Target>; MinFilter = Point; MagFilter = Point;
+  MipFilter = Point; AddressU = Clamp; AddressV = Clamp; };
+float4 VS(float3 p : POSITION) : POSITION { return float4(p, 1); }
+float4 Write(float2 vpos : VPOS) : COLOR { return vpos.x + vpos.y == 0 ? 1 : 0; }
+float4 Read() : COLOR { return tex2Dlod(TargetSampler, float4(0.25, 0.25, 0, 1)); }
+technique Main < string Script = "RenderColorTarget0=Target; Pass=Write; RenderColorTarget0=; Pass=Read;"; > {
+  pass Write < string Script = "Draw=Buffer;"; > { CullMode = None; ZEnable = false;
+    VertexShader = compile vs_3_0 VS(); PixelShader = compile ps_3_0 Write(); }
+  pass Read < string Script = "Draw=Buffer;"; > {
+    VertexShader = compile vs_3_0 VS(); PixelShader = compile ps_3_0 Read(); }
+}
+)";
+  for (int levels : {0, 1}) {
+    auto e =
+        fxr::Effect::from_string("mips.fx", replace_all(kEffect, "LEVELS", std::to_string(levels)));
+    ASSERT_TRUE(e) << e.status().text;
+    fxr::Renderer r = make_renderer(4, 4);
+    fxr::Status s = r.draw(e.value(), "Main", any_mesh(), fxr::identity(), fxr::Camera{});
+    ASSERT_TRUE(s) << s.text;
+    EXPECT_EQ(fxr::render_targets(r)[0].mip_levels, levels == 0 ? 2 : 1);
+    EXPECT_EQ(r.rgba8()[0], levels == 0 ? 64 : 255) << "MipLevels " << levels;  // 0.25 -> 64
+  }
+}
+
+// ScriptExternal draws the host's scene (the mesh, with fxr's own material) into the current
+// target; the effect then processes it (here: inverts it onto the host's target).
+TEST(RenderToTexture, ScriptExternalDrawsTheHostScene) {
+  const char* kEffect = R"(
+float Script : STANDARDSGLOBAL < string ScriptClass = "scene"; string ScriptOrder = "postprocess";
+  string Script = "Technique=Main;"; > = 0.8;
+texture Scene : RENDERCOLORTARGET < string Format = "X8R8G8B8"; >;
+texture Depth : RENDERDEPTHSTENCILTARGET;
+sampler SceneSampler = sampler_state { Texture = <Scene>; MinFilter = Point; MagFilter = Point; };
+float4 Black = {0, 0, 0, 0};
+float2 Size : VIEWPORTPIXELSIZE;
+struct V { float4 pos : POSITION; float2 uv : TEXCOORD0; };
+V VS(float3 p : POSITION, float2 uv : TEXCOORD0) { V o; o.pos = float4(p, 1); o.uv = uv + 0.5 / Size; return o; }
+float4 Invert(V i) : COLOR { return 1 - tex2D(SceneSampler, i.uv); }
+technique Main < string Script = "RenderColorTarget0=Scene; RenderDepthStencilTarget=Depth; ClearSetColor=Black;"
+    "Clear=Color; Clear=Depth; ScriptExternal=color; Pass=Post;"; > {
+  pass Post < string Script = "RenderColorTarget0=; RenderDepthStencilTarget=; Draw=Buffer;"; > {
+    CullMode = None; ZEnable = false; VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 Invert(); }
+}
+)";
+  auto e = fxr::Effect::from_string("external.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  auto sphere = fxr::primitive("sphere");
+  ASSERT_TRUE(sphere);
+  fxr::Renderer r = make_renderer(64, 64);
+  fxr::Status s =
+      r.draw(e.value(), "", sphere.value(), fxr::identity(), fxr::Camera::default_for(64, 64));
+  ASSERT_TRUE(s) << s.text;
+  auto scene = fxr::render_target_pixels(r, "Scene");
+  ASSERT_TRUE(scene);
+  const std::vector<uint8_t> px = r.rgba8();
+  // The corner: the scene's black background, inverted to white. The centre: the sphere, lit.
+  EXPECT_EQ(scene.value()[0], 0.0f);
+  EXPECT_EQ(px[0], 255);
+  const size_t centre = size_t(32 * 64 + 32);
+  EXPECT_GT(scene.value()[centre * 4], 0.1f);
+  for (int c = 0; c < 3; ++c) {
+    const int inverted = int((1.0f - scene.value()[centre * 4 + size_t(c)]) * 255.0f + 0.5f);
+    EXPECT_LE(std::abs(int(px[centre * 4 + size_t(c)]) - inverted), 1) << c;
+  }
+}
+
 // d3d9-cases.md case 17, second half (pixelshader_blending_test): clear the target texture
 // to 0x00ffffff, a full-screen quad 0x80103000 with ONE/ZERO, a full-screen quad 0x80201000
 // with SRCALPHA/INVSRCALPHA, then the texture on the centre quad (-0.5..0.5). Probe the

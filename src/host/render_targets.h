@@ -19,7 +19,9 @@
 // size that is not positive or beyond 16384.
 //
 // Samplers read a colour target's contents as a texture (formats fill missing channels as
-// Direct3D 9 samples them: targets.h). Depth targets are not textures here: a sampler naming
+// Direct3D 9 samples them: targets.h), as they were when the draw began: a pass that samples
+// the target it draws into reads the contents from before that draw (Direct3D 9 leaves it
+// undefined; this way it is deterministic). Depth targets are not textures here: a sampler naming
 // one has no texture (W6020 says so).
 #pragma once
 
