@@ -20,6 +20,7 @@ SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect
   p.depth_bias = state.depth_bias;
   p.slope_scale = state.slope_scale_depth_bias;
   p.d3d10_pixel_centers = d3d10_pixel_centers;
+  p.empty_if_uncovered = state.fill_mode == FillMode::Solid;
   return p;
 }
 
@@ -45,13 +46,14 @@ namespace {
 
 using Snapped = SnappedVertex;
 
-int32_t ceil_div256(int32_t v) { return (v + (kSubpixelOne - 1)) >> kSubpixelBits; }
+int32_t ceil_div256(int32_t v) {
+  return (v + (kSubpixelOne - 1)) >> kSubpixelBits;
+}
 
 }  // namespace
 
-SetupResult setup_triangle(const SetupParams& p, const float* const pos[3],
-                           const uint32_t ref[3], uint32_t flat, uint32_t primitive,
-                           TriangleSetup* t) {
+SetupResult setup_triangle(const SetupParams& p, const float* const pos[3], const uint32_t ref[3],
+                           uint32_t flat, uint32_t primitive, TriangleSetup* t) {
   Snapped v[3];
   for (int i = 0; i < 3; ++i) {
     if (!snap_vertex(p, pos[i], &v[i])) return SetupResult::Empty;
@@ -64,8 +66,8 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
                                    TriangleSetup* t) {
   Snapped v[3] = {snapped[0], snapped[1], snapped[2]};
   uint32_t r[3] = {ref[0], ref[1], ref[2]};
-  int64_t e = int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) -
-              int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
+  int64_t e =
+      int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) - int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
   if (e == 0) return SetupResult::Culled;
   bool front = e > 0;  // clockwise with y down
   if ((front && p.cull == Cull::CW) || (!front && p.cull == Cull::CCW)) return SetupResult::Culled;
@@ -93,12 +95,25 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
     t->edge_dy[k] = B * kSubpixelOne;
     t->edge_c[k] = top_left ? C : C - 1;
   }
+  if (p.empty_if_uncovered && t->max_x - t->min_x < 2 && t->max_y - t->min_y < 2) {
+    bool any = false;  // the rasterizer's exact test (covers()) on the box's samples
+    for (int py = t->min_y; py <= t->max_y && !any; ++py) {
+      for (int px = t->min_x; px <= t->max_x && !any; ++px) {
+        int64_t acc = 0;
+        for (int k = 0; k < 3; ++k) acc |= t->edge_dx[k] * px + t->edge_dy[k] * py + t->edge_c[k];
+        any = acc >= 0;
+      }
+    }
+    if (!any) return SetupResult::Empty;
+  }
 
   t->x0 = v[0].x;
   t->y0 = v[0].y;
   double de = static_cast<double>(e);
-  double l1x = static_cast<double>(v[2].y - v[0].y) / de, l1y = static_cast<double>(v[0].x - v[2].x) / de;
-  double l2x = static_cast<double>(v[0].y - v[1].y) / de, l2y = static_cast<double>(v[1].x - v[0].x) / de;
+  double l1x = static_cast<double>(v[2].y - v[0].y) / de,
+         l1y = static_cast<double>(v[0].x - v[2].x) / de;
+  double l2x = static_cast<double>(v[0].y - v[1].y) / de,
+         l2y = static_cast<double>(v[1].x - v[0].x) / de;
   t->l1x = static_cast<float>(l1x), t->l1y = static_cast<float>(l1y);
   t->l2x = static_cast<float>(l2x), t->l2y = static_cast<float>(l2y);
 
@@ -194,8 +209,10 @@ SetupResult setup_line(const SetupParams& p, const float* const pos[2], const ui
   const int64_t mlo = std::max<int64_t>(std::min(m0, m1), x_major ? r.top : r.left);
   const int64_t mhi = std::min<int64_t>(std::max(m0, m1), (x_major ? r.bottom : r.right) - 1);
   if (mlo > mhi) return SetupResult::Empty;
-  t->min_x = static_cast<int32_t>(x_major ? first : mlo), t->max_x = static_cast<int32_t>(x_major ? last : mhi);
-  t->min_y = static_cast<int32_t>(x_major ? mlo : first), t->max_y = static_cast<int32_t>(x_major ? mhi : last);
+  t->min_x = static_cast<int32_t>(x_major ? first : mlo),
+  t->max_x = static_cast<int32_t>(x_major ? last : mhi);
+  t->min_y = static_cast<int32_t>(x_major ? mlo : first),
+  t->max_y = static_cast<int32_t>(x_major ? mhi : last);
   set_axis_planes(t, a, b, x_major, 1.0 / static_cast<double>(dmaj));
   t->depth_offset = depth_offset;
   t->vertex[0] = ref[0], t->vertex[1] = ref[1], t->vertex[2] = ref[1];

@@ -70,6 +70,11 @@ struct SetupParams {
   Cull cull = Cull::CCW;
   float depth_bias = 0, slope_scale = 0;
   bool d3d10_pixel_centers = false;
+  // Solid fill: a triangle whose box is at most 2x2 pixels and covers none of their samples
+  // is Empty, found before the interpolation planes are made (meshes of pixel-sized
+  // triangles have many). Not for point and wireframe fill, whose points and edges may light
+  // pixels the solid triangle does not cover.
+  bool empty_if_uncovered = false;
 };
 
 SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect rect,
