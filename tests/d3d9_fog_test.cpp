@@ -530,7 +530,7 @@ technique Generated { pass { Lighting = FALSE; Texture[0] = <Tex>; TexCoordIndex
 technique Transformed { pass { Lighting = FALSE; Texture[0] = <Tex>; TextureTransformFlags[0] = COUNT2; } }
 technique Stage1 { pass { Lighting = FALSE; ColorOp[1] = DOTPRODUCT3; } }
 technique Bump { pass { Lighting = FALSE; ColorOp[0] = BUMPENVMAP; } }
-technique VertexOnly { pass { VertexShader = compile vs_2_0 VS(); } }
+technique PixelOnly { pass { PixelShader = compile ps_2_0 PS(); } }
 technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
   VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
 )";
@@ -549,7 +549,7 @@ technique Fogged { pass { FogEnable = TRUE; FogTableMode = LINEAR;
        "fixed-function texture transforms (TextureTransformFlags) on stage 0 is not implemented"},
       {"Stage1", "fixed-function texture operation 24 on stage 1 is not implemented"},
       {"Bump", "fixed-function texture operation 22 on stage 0 is not implemented"},
-      {"VertexOnly", "mixing a shader with the fixed-function pipeline is not implemented"},
+      {"PixelOnly", "fixed-function vertex processing with a pixel shader is not implemented"},
   };
   for (auto [tech, message] : cases) {
     auto r = fxr::Renderer::create(o);
@@ -860,6 +860,61 @@ TEST(FogReference, FastMatchesScalarReferenceBitForBit) {
     EXPECT_TRUE(images[0] == images[1]) << "variant " << variant;
   }
   EXPECT_EQ(drawn, 6);
+}
+
+}  // namespace
+
+namespace {
+
+// A pass with a vertex shader and no pixel shader (as the NVIDIA post_deepMask / toonShadow
+// passes have): the fixed-function pixel stage modulates the texture by the shader's COLOR0
+// (saturated), with vertex fog from its FOG output; the same bits as the equivalent shaders.
+TEST(FixedFunction, VertexShaderWithFixedFunctionPixelStage) {
+  const char* kEffect = R"(
+texture Tex < string Function = "Fill"; int Width = 8; int Height = 8; >;
+float4 Fill(float2 uv : POSITION, float2 texel : PSIZE) : COLOR { return float4(uv.x, uv.y, 0.5, 1); }
+sampler S = sampler_state { Texture = <Tex>; MinFilter = LINEAR; MagFilter = LINEAR; };
+struct V { float4 pos : POSITION; float4 c : COLOR0; float2 uv : TEXCOORD1; float fog : FOG; };
+V VS(float4 p : POSITION, float2 uv : TEXCOORD0) {
+  V o; o.pos = p; o.c = float4(2 * uv.x, 0.5, 1.5, 1); o.uv = uv * 2; o.fog = 0.5 + 0.25 * uv.y; return o; }
+float4 PS(float4 c : COLOR0, float2 uv : TEXCOORD1) : COLOR { return tex2D(S, uv) * c; }
+#define COMMON CullMode = NONE; ZEnable = FALSE; FogEnable = TRUE; FogColor = 0x00ff0000;
+technique Shader { pass { COMMON VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
+technique Mixed { pass { COMMON VertexShader = compile vs_2_0 VS(); Texture[0] = <Tex>; TexCoordIndex[0] = 1;
+  MinFilter[0] = LINEAR; MagFilter[0] = LINEAR; AlphaOp[0] = MODULATE; } }
+technique PixelOnly { pass { PixelShader = compile ps_2_0 PS(); } }
+)";
+  auto e = fxr::Effect::from_string("ffp_mixed.fx", kEffect);
+  ASSERT_TRUE(e) << e.status().text;
+  auto m = fxr::Mesh::from_streams(
+      {{"POSITION", 3, {-1, -1, 0.5f, -1, 1, 0.5f, 1, -1, 0.5f, 1, 1, 0.5f}},
+       {"TEXCOORD0", 2, {0, 1, 0, 0, 1, 1, 1, 0}}},
+      {0, 1, 2, 2, 1, 3});
+  ASSERT_TRUE(m) << m.status().text;
+  auto render = [&](const char* tech, fxr::Status* status) {
+    fxr::RenderOptions o;
+    o.width = 32;
+    o.height = 32;
+    o.float_target = true;
+    auto r = fxr::Renderer::create(o);
+    EXPECT_TRUE(r);
+    fxr::Camera cam;
+    *status = r->draw(e.value(), tech, m.value(), fxr::identity(), cam);
+    return r->rgba_float();
+  };
+  fxr::Status s1, s2, s3;
+  const std::vector<float> shader = render("Shader", &s1), mixed = render("Mixed", &s2);
+  ASSERT_TRUE(s1) << s1.text;
+  ASSERT_TRUE(s2) << s2.text;
+  size_t differ = 0;
+  for (size_t i = 0; i < shader.size(); ++i) differ += shader[i] != mixed[i];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_NE(shader[(16 * 32 + 16) * 4], shader[(16 * 32 + 4) * 4]);  // not one colour
+  render("PixelOnly", &s3);
+  EXPECT_FALSE(s3);
+  EXPECT_NE(s3.text.find("fixed-function vertex processing with a pixel shader is not implemented"),
+            std::string::npos)
+      << s3.text;
 }
 
 }  // namespace

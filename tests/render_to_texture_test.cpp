@@ -683,15 +683,16 @@ technique T { pass { CullMode = None; VertexShader = compile vs_2_0 VS(); PixelS
     ++failures[code];
     failed_list += "\n  " + entry.path().filename().string() + " " + code + ": " + message;
   }
-  // Measured: 43 scripted effects; 38 render. The rest, each with a clear error: shadow-map
-  // depth formats (D24S8_SHADOWMAP, E6040: 2), passes with only one of the two shaders (E9005:
-  // 2), multiple render targets (E9006: 1).
+  // Measured: 43 scripted effects; 40 render (post_deepMask and post_toonShadow have passes
+  // with a vertex shader and the fixed-function pixel stage). The rest, each with a clear
+  // error: shadow-map depth formats (D24S8_SHADOWMAP, E6040: 2), multiple render targets
+  // (E9006: 1).
   EXPECT_EQ(scripted, 43);
-  EXPECT_GE(rendered, 38) << "failed:" << failed_list;
+  EXPECT_GE(rendered, 40) << "failed:" << failed_list;
   // All but paint_brush.fx (it paints where a mouse drags; without one it shows its clear).
-  EXPECT_GE(varied_images, 37) << "one colour:" << uniform_list;
+  EXPECT_GE(varied_images, 39) << "one colour:" << uniform_list;
   EXPECT_LE(failures["E6040"], 2);
-  EXPECT_LE(failures["E9005"], 2);
+  EXPECT_EQ(failures["E9005"], 0);
   EXPECT_LE(failures["E9006"], 1);
   for (const auto& [code, n] : failures)
     EXPECT_TRUE(code == "E6040" || code == "E9005" || code == "E9006")

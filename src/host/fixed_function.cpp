@@ -498,8 +498,12 @@ raster::PixelShader fixed_function_pixel_stage(const FixedFunctionState& s,
       float diffuse[4], specular[4], out[4], texel[8][4];
       const float* texel_of[8] = {};
       for (int c = 0; c < 4; ++c) {
-        diffuse[c] = b.inputs[size_t(kFfpDiffuse + uint32_t(c)) * kBatchLanes + size_t(l)];
-        specular[c] = b.inputs[size_t(kFfpSpecular + uint32_t(c)) * kBatchLanes + size_t(l)];
+        // Saturated: vertex shader COLOR outputs reach the fixed-function stage clamped, as
+        // they reach pixel shaders below 3_0 (fixed-function vertex colours already are).
+        diffuse[c] =
+            saturate(b.inputs[size_t(kFfpDiffuse + uint32_t(c)) * kBatchLanes + size_t(l)]);
+        specular[c] =
+            saturate(b.inputs[size_t(kFfpSpecular + uint32_t(c)) * kBatchLanes + size_t(l)]);
       }
       for (int i = 0; i < 8; ++i) {
         if (!samplers.stage[i]) continue;

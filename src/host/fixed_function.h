@@ -1,5 +1,7 @@
 // The minimal fixed-function pipeline: what a pass with neither VertexShader nor PixelShader
-// draws (Direct3D 9 with no shaders bound).
+// draws (Direct3D 9 with no shaders bound). A pass with a vertex shader and no pixel shader
+// uses the pixel stage below on the shader's COLOR0, COLOR1, TEXCOORDn and FOG outputs
+// (host/renderer.cpp); a pixel shader without a vertex shader is an error (not implemented).
 //
 // Vertex stage: POSITION times WorldTransform[0] * ViewTransform * ProjectionTransform (row
 // vectors, D3D's order). Lighting TRUE lights the vertex (host/fixed_function_lighting.h);

@@ -260,6 +260,33 @@ const texture::EffectTextures* Renderer::textures_for(const fx::Effect& effect, 
   return textures_.textures.get();
 }
 
+// The samplers of the fixed-function texture stages that run (up to the first ColorOp DISABLE).
+bool Renderer::fixed_function_samplers(const fx::Effect& effect, const fx::PassModel& pass, const FixedFunctionState& ffp,
+                                       fx::Diagnostics& diags,
+                                       std::vector<std::unique_ptr<texture::TextureSampler>>* owned,
+                                       FixedFunctionSamplers* out) {
+  for (int i = 0; i < 8 && ffp.stages[i].color_op != 1; ++i) {
+    const fx::Parameter* param = ffp.stages[i].texture;
+    if (!param) continue;
+    const texture::EffectTextures* textures = textures_for(effect, diags);
+    if (!textures) return false;
+    std::shared_ptr<const texture::Texture> tex = textures->texture(param);
+    if (render_targets_ && render_targets_->effect_serial() == effect.serial()) {  // a render target's contents
+      const auto& written = render_targets_->textures();
+      if (auto it = written.find(param->decl); it != written.end()) tex = it->second;
+    }
+    if (!tex) continue;  // a texture parameter without texels: the stage has nothing bound
+    if (tex->type != texture::TextureType::Tex2D) {
+      diags.error("E9005", pass.loc, "pass '" + pass.name + "' binds the non-2D texture '" + param->name +
+                                     "' to fixed-function stage " + std::to_string(i) + "; only 2D textures are implemented");
+      return false;
+    }
+    owned->push_back(std::make_unique<texture::TextureSampler>(tex, ffp.stages[i].sampler));
+    out->stage[i] = owned->back().get();
+  }
+  return true;
+}
+
 bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
                                         const raster::RasterState& state, const FixedFunctionState& ffp,
                                         fx::Diagnostics& diags, FrameStats* stats) {
@@ -281,27 +308,8 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
   d.vertices.texcoords[1] = mesh.texcoords1.empty() ? nullptr : mesh.texcoords1.data();
   d.indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
   d.index_count = uint32_t(mesh.indices.empty() ? mesh.vertex_count() : mesh.indices.size());
-  // The textures of the stages that run (up to the first ColorOp DISABLE).
   std::vector<std::unique_ptr<texture::TextureSampler>> samplers;
-  for (int i = 0; i < 8 && ffp.stages[i].color_op != 1; ++i) {
-    const fx::Parameter* param = ffp.stages[i].texture;
-    if (!param) continue;
-    const texture::EffectTextures* textures = textures_for(effect, diags);
-    if (!textures) return false;
-    std::shared_ptr<const texture::Texture> tex = textures->texture(param);
-    if (render_targets_ && render_targets_->effect_serial() == effect.serial()) {  // a render target's contents
-      const auto& written = render_targets_->textures();
-      if (auto it = written.find(param->decl); it != written.end()) tex = it->second;
-    }
-    if (!tex) continue;  // a texture parameter without texels: the stage has nothing bound
-    if (tex->type != texture::TextureType::Tex2D) {
-      diags.error("E9005", pass.loc, "pass '" + pass.name + "' binds the non-2D texture '" + param->name +
-                                     "' to fixed-function stage " + std::to_string(i) + "; only 2D textures are implemented");
-      return false;
-    }
-    samplers.push_back(std::make_unique<texture::TextureSampler>(tex, ffp.stages[i].sampler));
-    d.samplers.stage[i] = samplers.back().get();
-  }
+  if (!fixed_function_samplers(effect, pass, ffp, diags, &samplers, &d.samplers)) return false;
   // The script's targets when one is set (host/script.h); a depth buffer smaller than the
   // target is not used (as in draw_pass).
   d.target = color_target_ ? color_target_ : &target_;
@@ -322,22 +330,31 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
                          const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
                          FrameStats* stats, int item_index, int pass_index) {
   if (!pass.vertex_shader && !pass.pixel_shader) return draw_fixed_function_pass(effect, pass, item, state, ffp, diags, stats);
-  if (!pass.vertex_shader || !pass.pixel_shader) {
-    diags.error("E9005", pass.loc, "pass '" + pass.name + "' has only one of a vertex and a pixel shader; mixing a "
-                                   "shader with the fixed-function pipeline is not implemented");
+  if (!pass.vertex_shader) {
+    diags.error("E9005", pass.loc, "pass '" + pass.name + "' has a pixel shader but no vertex shader; fixed-function "
+                                   "vertex processing with a pixel shader is not implemented");
     return false;
   }
+  // No pixel shader: the fixed-function pixel stage (host/fixed_function.h) reads the vertex
+  // shader's COLOR0/COLOR1/TEXCOORDn/FOG outputs.
+  const bool ffp_pixel = !pass.pixel_shader;
+  if (ffp_pixel && settings_.precision == Precision::DoubleReference) {
+    diags.error("E9005", pass.loc, "pass '" + pass.name + "' has no pixel shader; the double-precision reference "
+                                   "draws only shader passes");
+    return false;
+  }
+  if (ffp_pixel && !check_fixed_function_state(ffp, pass.loc, diags)) return false;
   auto t0 = std::chrono::steady_clock::now();
-  const fx::LoweredShader* ps = compile(effect, pass.pixel_shader, {}, diags);
-  if (!ps) return false;
+  const fx::LoweredShader* ps = ffp_pixel ? nullptr : compile(effect, pass.pixel_shader, {}, diags);
+  if (!ffp_pixel && !ps) return false;
   // The fog stage (raster/fog.h): none for shader model 3; pixel fog from w when an effect
   // state set a projection that is not affine (the host's camera is not a device transform
   // for shader passes); vertex fog from the vertex shader's FOG output, kept only then.
   fx::ShaderProfile vs_profile, ps_profile;
   fx::parse_profile(pass.vertex_shader->profile, &vs_profile);
-  fx::parse_profile(pass.pixel_shader->profile, &ps_profile);
+  if (!ffp_pixel) fx::parse_profile(pass.pixel_shader->profile, &ps_profile);
   const raster::FogPlan fog = raster::make_fog_plan(
-      state.fog, vs_profile.major >= 3 || ps_profile.major >= 3,
+      state.fog, vs_profile.major >= 3 || (!ffp_pixel && ps_profile.major >= 3),
       !ffp.projection_set || raster::projection_is_affine(ffp.projection.m));
   if (fog.source != raster::FogSource::Off && settings_.precision == Precision::DoubleReference) {
     diags.error("E9005", pass.loc, "pass '" + pass.name + "' uses fog; the double-precision reference has no fog stage");
@@ -346,7 +363,13 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   // POSITION0 is always kept; naming it keeps the list non-empty (empty means "keep all"),
   // so a pixel shader that reads nothing drops every other output.
   std::vector<std::string> needed = {"POSITION0"};
-  for (const fx::ShaderSignatureEntry& e : ps->inputs) needed.push_back(e.semantic);
+  if (ps) {
+    for (const fx::ShaderSignatureEntry& e : ps->inputs) needed.push_back(e.semantic);
+  } else {
+    needed.insert(needed.end(), {"COLOR0", "COLOR1"});
+    for (int i = 0; i < 8 && ffp.stages[i].color_op != 1; ++i)
+      if (ffp.stages[i].texture) needed.push_back("TEXCOORD" + std::to_string(ffp.stages[i].texcoord_index & 7));
+  }
   if (fog.source == raster::FogSource::Vertex) needed.push_back("FOG0");
   const fx::LoweredShader* vs = compile(effect, pass.vertex_shader, needed, diags);
   if (!vs) return false;
@@ -360,7 +383,10 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   const texture::EffectTextures::Written* written =
       render_targets_ && render_targets_->effect_serial() == effect.serial() ? &render_targets_->textures() : nullptr;
   textures->bind(effect, *vs, &vs_samplers, &diags, written);
-  textures->bind(effect, *ps, &ps_samplers, &diags, written);
+  if (ps) textures->bind(effect, *ps, &ps_samplers, &diags, written);
+  std::vector<std::unique_ptr<texture::TextureSampler>> ffp_owned;
+  FixedFunctionSamplers ffp_samplers;
+  if (ffp_pixel && !fixed_function_samplers(effect, pass, ffp, diags, &ffp_owned, &ffp_samplers)) return false;
   const interp::Sampler* const* vs_table = vs_samplers.data();
   const interp::Sampler* const* ps_table = ps_samplers.data();
 
@@ -439,89 +465,127 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
 
   // ---- link: pixel shader inputs from vertex outputs by semantic ----
   raster::PixelShader pshader;
-  pshader.inputs.resize(ps->program.input_regs.size());
-  for (const fx::ShaderSignatureEntry& e : ps->inputs) {
-    for (int c = 0; c < e.components; ++c) {
-      raster::PixelInput pi;
-      int comp = e.component + c;
-      if (e.semantic == "VPOS0") {
-        pi.source = comp == 0 ? raster::InputSource::VPosX : comp == 1 ? raster::InputSource::VPosY
-                                                                      : raster::InputSource::Constant;
-      } else if (e.semantic == "VFACE0") {
-        pi.source = raster::InputSource::VFace;
-      } else {
-        pi.source = raster::InputSource::Constant;
-        pi.constant = comp == 3 ? 1.0f : 0.0f;
-        for (size_t o = 0; o < vs->outputs.size(); ++o) {
-          const fx::ShaderSignatureEntry& out = vs->outputs[o];
-          if (out.semantic != e.semantic || comp >= out.components) continue;
-          bool flat = state.shade_mode == raster::ShadeMode::Flat && e.semantic.rfind("COLOR", 0) == 0;
-          pi.source = flat ? raster::InputSource::Flat : raster::InputSource::Varying;
-          pi.varying = uint16_t(varying_of_output[o].first + comp);
-        }
-      }
-      pshader.inputs[size_t(e.first + c)] = pi;
-    }
-  }
-  // The fog stage's inputs follow the shader's: the FOG output's varying (unwritten: 1, no
-  // fog) or the appended clip z and w.
-  const size_t fog_input = pshader.inputs.size();
-  for (int k = 0; k < fog.varyings(); ++k) {
+  // Vertex shader output `semantic` component `comp` as an input (fill: unwritten).
+  auto vertex_output = [&](const std::string& semantic, int comp, float fill, bool flat) {
     raster::PixelInput pi;
-    pi.varying = uint16_t(pixel_fog_first + uint32_t(k));
-    if (fog.source == raster::FogSource::Vertex) {
-      pi.source = raster::InputSource::Constant;
-      pi.constant = 1.0f;
-      for (size_t o = 0; o < vs->outputs.size(); ++o)
-        if (vs->outputs[o].semantic == "FOG0") {
-          pi.source = raster::InputSource::Varying;
-          pi.varying = uint16_t(varying_of_output[o].first);
-        }
+    pi.source = raster::InputSource::Constant;
+    pi.constant = fill;
+    for (size_t o = 0; o < vs->outputs.size(); ++o) {
+      const fx::ShaderSignatureEntry& out = vs->outputs[o];
+      if (out.semantic != semantic || comp >= out.components) continue;
+      pi.source = flat ? raster::InputSource::Flat : raster::InputSource::Varying;
+      pi.varying = uint16_t(varying_of_output[o].first + comp);
     }
-    pshader.inputs.push_back(pi);
-  }
-  int color_first = -1, color_count = 0, depth_out = -1;
-  for (const fx::ShaderSignatureEntry& o : ps->outputs) {
-    if (o.semantic == "COLOR0") {
-      color_first = o.first;
-      color_count = o.components;
-    } else if (o.semantic == "DEPTH0") {
-      depth_out = o.first;
-    }
-  }
-  pshader.num_targets = 1;
-  pshader.writes_depth = depth_out >= 0;
-  pshader.may_discard = ps->program.uses_kill;
-  const interp::Program* prog = &ps->program;
-  pshader.run = [this, prog, color_first, color_count, depth_out, ps_table, fog, fog_input](raster::PixelBatch& b,
-                                                                                        unsigned worker) {
-    interp::Machine& m = *machines_[worker];
-    const size_t nin = prog->input_regs.size();
-    const float* ptrs[256];
-    for (size_t i = 0; i < nin && i < 256; ++i) ptrs[i] = b.inputs + i * kBatchLanes;
-    int lanes = b.num_quads * 4;
-    m.run(*prog, ptrs, lanes, &b.live, ps_table);
+    return pi;
+  };
+  int color_first = -1, color_count = 0, depth_out = -1;  // the pixel shader's outputs
+  if (ffp_pixel) {
+    // Unwritten colours read as the fixed-function vertex defaults (diffuse 1, specular 0).
+    pshader = fixed_function_pixel_stage(ffp, state, fog, ffp_samplers);
+    const FixedFunctionLayout layout = fixed_function_layout(ffp_samplers);
+    const bool flat = state.shade_mode == raster::ShadeMode::Flat;
     for (int c = 0; c < 4; ++c) {
-      float* dst = b.color + size_t(c) * kBatchLanes;
-      if (color_first >= 0 && c < color_count) {
-        std::memcpy(dst, m.output(*prog, size_t(color_first + c)), sizeof(float) * size_t(lanes));
+      pshader.inputs[kFfpDiffuse + uint32_t(c)] = vertex_output("COLOR0", c, 1.0f, flat);
+      pshader.inputs[kFfpSpecular + uint32_t(c)] = vertex_output("COLOR1", c, 0.0f, flat);
+    }
+    for (int i = 0; i < 8; ++i) {
+      if (!ffp_samplers.stage[i]) continue;
+      const std::string tc = "TEXCOORD" + std::to_string(ffp.stages[i].texcoord_index & 7);
+      for (int c = 0; c < 2; ++c) pshader.inputs[layout.texcoord[i] + uint32_t(c)] = vertex_output(tc, c, 0.0f, false);
+    }
+    for (int k = 0; k < fog.varyings(); ++k) {
+      raster::PixelInput& pi = pshader.inputs[layout.fog + uint32_t(k)];
+      if (fog.source == raster::FogSource::Vertex) {
+        pi = vertex_output("FOG0", 0, 1.0f, false);
       } else {
-        float fill = c == 3 ? 1.0f : 0.0f;
-        for (int l = 0; l < lanes; ++l) dst[l] = fill;
+        pi.source = raster::InputSource::Varying;
+        pi.varying = uint16_t(pixel_fog_first + uint32_t(k));
       }
     }
-    if (depth_out >= 0 && b.depth) std::memcpy(b.depth, m.output(*prog, size_t(depth_out)), sizeof(float) * size_t(lanes));
-    if (fog.source != raster::FogSource::Off) {
-      const float* fog_in[2] = {b.inputs + fog_input * kBatchLanes,
-                                fog.varyings() > 1 ? b.inputs + (fog_input + 1) * kBatchLanes : nullptr};
-      raster::apply_fog(fog, fog_in, b.color, lanes);
+  } else {
+    pshader.inputs.resize(ps->program.input_regs.size());
+    for (const fx::ShaderSignatureEntry& e : ps->inputs) {
+      for (int c = 0; c < e.components; ++c) {
+        raster::PixelInput pi;
+        int comp = e.component + c;
+        if (e.semantic == "VPOS0") {
+          pi.source = comp == 0 ? raster::InputSource::VPosX : comp == 1 ? raster::InputSource::VPosY
+                                                                        : raster::InputSource::Constant;
+        } else if (e.semantic == "VFACE0") {
+          pi.source = raster::InputSource::VFace;
+        } else {
+          pi.source = raster::InputSource::Constant;
+          pi.constant = comp == 3 ? 1.0f : 0.0f;
+          for (size_t o = 0; o < vs->outputs.size(); ++o) {
+            const fx::ShaderSignatureEntry& out = vs->outputs[o];
+            if (out.semantic != e.semantic || comp >= out.components) continue;
+            bool flat = state.shade_mode == raster::ShadeMode::Flat && e.semantic.rfind("COLOR", 0) == 0;
+            pi.source = flat ? raster::InputSource::Flat : raster::InputSource::Varying;
+            pi.varying = uint16_t(varying_of_output[o].first + comp);
+          }
+        }
+        pshader.inputs[size_t(e.first + c)] = pi;
+      }
     }
-  };
-  if (ps->program.input_regs.size() > 256) {
-    diags.error("E5002", pass.loc, "pixel shader reads more than 256 input scalars");
-    return false;
-  }
+    // The fog stage's inputs follow the shader's: the FOG output's varying (unwritten: 1, no
+    // fog) or the appended clip z and w.
+    const size_t fog_input = pshader.inputs.size();
+    for (int k = 0; k < fog.varyings(); ++k) {
+      raster::PixelInput pi;
+      pi.varying = uint16_t(pixel_fog_first + uint32_t(k));
+      if (fog.source == raster::FogSource::Vertex) {
+        pi.source = raster::InputSource::Constant;
+        pi.constant = 1.0f;
+        for (size_t o = 0; o < vs->outputs.size(); ++o)
+          if (vs->outputs[o].semantic == "FOG0") {
+            pi.source = raster::InputSource::Varying;
+            pi.varying = uint16_t(varying_of_output[o].first);
+          }
+      }
+      pshader.inputs.push_back(pi);
+    }
+    for (const fx::ShaderSignatureEntry& o : ps->outputs) {
+      if (o.semantic == "COLOR0") {
+        color_first = o.first;
+        color_count = o.components;
+      } else if (o.semantic == "DEPTH0") {
+        depth_out = o.first;
+      }
+    }
+    pshader.num_targets = 1;
+    pshader.writes_depth = depth_out >= 0;
+    pshader.may_discard = ps->program.uses_kill;
+    const interp::Program* prog = &ps->program;
+    pshader.run = [this, prog, color_first, color_count, depth_out, ps_table, fog, fog_input](raster::PixelBatch& b,
+                                                                                          unsigned worker) {
+      interp::Machine& m = *machines_[worker];
+      const size_t nin = prog->input_regs.size();
+      const float* ptrs[256];
+      for (size_t i = 0; i < nin && i < 256; ++i) ptrs[i] = b.inputs + i * kBatchLanes;
+      int lanes = b.num_quads * 4;
+      m.run(*prog, ptrs, lanes, &b.live, ps_table);
+      for (int c = 0; c < 4; ++c) {
+        float* dst = b.color + size_t(c) * kBatchLanes;
+        if (color_first >= 0 && c < color_count) {
+          std::memcpy(dst, m.output(*prog, size_t(color_first + c)), sizeof(float) * size_t(lanes));
+        } else {
+          float fill = c == 3 ? 1.0f : 0.0f;
+          for (int l = 0; l < lanes; ++l) dst[l] = fill;
+        }
+      }
+      if (depth_out >= 0 && b.depth) std::memcpy(b.depth, m.output(*prog, size_t(depth_out)), sizeof(float) * size_t(lanes));
+      if (fog.source != raster::FogSource::Off) {
+        const float* fog_in[2] = {b.inputs + fog_input * kBatchLanes,
+                                  fog.varyings() > 1 ? b.inputs + (fog_input + 1) * kBatchLanes : nullptr};
+        raster::apply_fog(fog, fog_in, b.color, lanes);
+      }
+    };
+    if (ps->program.input_regs.size() > 256) {
+      diags.error("E5002", pass.loc, "pixel shader reads more than 256 input scalars");
+      return false;
+    }
 
+  }
   // ---- rasterize ----
   auto t2 = std::chrono::steady_clock::now();
   raster::DrawCall dc;
@@ -566,7 +630,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     ds = draw_double_reference(rd);
   } else {
     TracedDraw traced;
-    if (trace_) {
+    if (trace_ && ps) {  // passes with the fixed-function pixel stage are not traced
       dc.trace = trace_;
       traced.draw = traced_draws_++;
       traced.item = item_index;
@@ -598,7 +662,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       trace_->begin_draw(traced);
     }
     ds = pipeline_.draw(dc);
-    if (trace_) trace_->end_draw();
+    if (trace_ && ps) trace_->end_draw();
   }
   if (stats) {
     stats->raster_ms += ms_since(t2);

@@ -156,6 +156,9 @@ class Renderer {
   bool draw_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item,
                  const raster::RasterState& state, const FixedFunctionState& ffp, fx::Diagnostics& diags,
                  FrameStats* stats, int item_index = 0, int pass_index = 0);
+  bool fixed_function_samplers(const fx::Effect& effect, const fx::PassModel& pass, const FixedFunctionState& ffp,
+                               fx::Diagnostics& diags, std::vector<std::unique_ptr<texture::TextureSampler>>* owned,
+                               FixedFunctionSamplers* out);
   // A pass with neither shader: host/fixed_function.h.
   bool draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel& pass, const DrawItem& item, const raster::RasterState& state,
                                 const FixedFunctionState& ffp, fx::Diagnostics& diags, FrameStats* stats);
