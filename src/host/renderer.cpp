@@ -462,6 +462,12 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   });
   if (stats) stats->vertex_ms += ms_since(t1);
   const uint32_t pixel_fog_first = raster::append_fog_varyings(fog, &sv);
+  if (sv.num_varyings > uint32_t(raster::kMaxVaryings)) {
+    diags.error("E5002", pass.loc, "pass '" + pass.name + "' interpolates " + std::to_string(sv.num_varyings) +
+                                   " scalars (vertex shader outputs and fog); at most " +
+                                   std::to_string(raster::kMaxVaryings) + " are supported");
+    return false;
+  }
 
   // ---- link: pixel shader inputs from vertex outputs by semantic ----
   raster::PixelShader pshader;
