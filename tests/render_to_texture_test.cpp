@@ -412,6 +412,8 @@ TEST(RenderToTexture, ScriptErrorsNameTheCommand) {
   const char* kEffect = R"(
 texture Target : RENDERCOLORTARGET < float2 Dimensions = {8, 8}; >;
 texture Depth : RENDERDEPTHSTENCILTARGET < float2 Dimensions = {8, 8}; >;
+float Many = 4096;
+float Index = 0;
 float4 VS(float3 p : POSITION) : POSITION { return float4(p, 1); }
 float4 PS() : COLOR { return 1; }
 technique T < string Script = "SCRIPT"; > {
@@ -441,6 +443,10 @@ technique T < string Script = "SCRIPT"; > {
       {"RenderColorTarget1=Target; Pass=P;", "Draw=Buffer;", "E9006", "multiple render targets"},
       {"LoopByCount=Missing; Pass=P;", "Draw=Buffer;", "E6041", "LoopByCount without LoopEnd"},
       {"LoopEnd=; Pass=P;", "Draw=Buffer;", "E6041", "LoopEnd without LoopByCount"},
+      {"LoopByCount=Many; LoopByCount=Many; LoopByCount=Many; Clear=Color; LoopEnd=; LoopEnd=; "
+       "LoopEnd=;",
+       "Draw=Buffer;", "E6041", "more than 1048576 commands"},
+      {"LoopByCount=Many; LoopGetIndex=Index; LoopEnd=; Pass=P;", "Draw=Buffer;", "", ""},
       {"Pass P;", "Draw=Buffer;", "E6041", "has no '='"},
       {"RenderPort=light0; Pass=P;", "Draw=Buffer;", "W6040", "is ignored"},
   };
@@ -463,9 +469,9 @@ technique T < string Script = "SCRIPT"; > {
     EXPECT_FALSE(s) << c.script;
     EXPECT_NE(s.text.find("error " + code), std::string::npos) << c.script << ": " << s.text;
     EXPECT_NE(s.text.find(c.words), std::string::npos) << c.script << ": " << s.text;
-    // At the Script annotation: a technique script on line 6, a pass script on line 7.
+    // At the Script annotation: a technique script on line 8, a pass script on line 9.
     const bool in_pass = std::string(c.script) == "Pass=P;";
-    EXPECT_NE(s.text.find(in_pass ? "script.fx:7:" : "script.fx:6:"), std::string::npos) << s.text;
+    EXPECT_NE(s.text.find(in_pass ? "script.fx:9:" : "script.fx:8:"), std::string::npos) << s.text;
   }
 }
 

@@ -34,6 +34,9 @@ std::string describe(const ScriptCommand& c) {
 }
 
 constexpr int kMaxLoopCount = 4096;
+// Commands one technique's script may execute in all (nested loops multiply): beyond it the
+// script is stopped with an error rather than running for hours.
+constexpr long kMaxCommands = 1 << 20;
 
 // fxr's own material for the scene a ScriptExternal command draws: a white headlight and a
 // key light from the upper left with a specular highlight, so that post-processing effects
@@ -199,6 +202,7 @@ class ScriptRun {
   DrawItem quad_;
   int pass_index_ = 0;
   int draws_ = 0;
+  long commands_run_ = 0;
 
   bool parse(const fx::AnnotationValue& script, std::vector<ScriptCommand>* out) {
     std::string error;
@@ -233,6 +237,10 @@ class ScriptRun {
                const fx::AnnotationValue& where, const fx::PassModel* pass) {
     for (size_t i = begin; i < end; ++i) {
       const ScriptCommand& c = cs[i];
+      if (++commands_run_ > kMaxCommands)
+        return fail("E6041", where, c,
+                    "the script runs more than " + std::to_string(kMaxCommands) +
+                        " commands (nested loops?)");
       const std::string name = lower(c.name);
       const std::string arg = lower(c.argument);
       if (name == "pass") {

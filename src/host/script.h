@@ -31,8 +31,9 @@
 //   ScriptExternal=[color]    the host draws its scene here: the host's meshes with a plain
 //                             lit material of fxr's own (a post-processing effect's input)
 //   LoopByCount=p ... LoopEnd=   repeat the commands between them int(p) times (at most
-//                             4096); LoopGetIndex=p / LoopGetCount=p store the index / count
-//                             in parameter p
+//                             4096; a script runs at most 2^20 commands in all, E6041);
+//                             LoopGetIndex=p / LoopGetCount=p store the index / count in
+//                             parameter p
 //   ScriptSignature=color     declares the script's output: accepted, nothing to do
 //   Hint, RenderPort, GeometryList: ignored with warning W6040 (FX Composer's scene and
 //                             viewport hints; nothing to do for a single-viewport host)
