@@ -166,6 +166,52 @@ technique Main < string Script = "RenderColorTarget0=Scene; RenderDepthStencilTa
   }
 }
 
+// Renderer::draw over several meshes: a plain technique gives the bytes of one draw per mesh;
+// a scripted one runs once, so ScriptExternal draws both meshes (one draw per mesh would
+// clear the scene texture again and keep only the last).
+TEST(RenderToTexture, SeveralMeshesInOneDraw) {
+  auto left = fxr::primitive("sphere"), right = fxr::primitive("sphere");
+  ASSERT_TRUE(left && right);
+  left->world = fxr::multiply(fxr::scaling(0.4f, 0.4f, 0.4f), fxr::translation(-0.7f, 0, 0));
+  right->world = fxr::multiply(fxr::scaling(0.4f, 0.4f, 0.4f), fxr::translation(0.7f, 0, 0));
+  const std::vector<fxr::Mesh> meshes = {left.value(), right.value()};
+  const fxr::Camera cam = fxr::Camera::default_for(64, 32);
+  auto plain = fxr::Effect::from_string("plain.fx", R"(
+float4x4 Wvp : WORLDVIEWPROJECTION;
+float4 VS(float3 p : POSITION) : POSITION { return mul(float4(p, 1), Wvp); }
+float4 PS() : COLOR { return float4(0.2, 0.3, 0.4, 0.5); }
+technique T { pass { SrcBlend = One; DestBlend = One; AlphaBlendEnable = true;
+  VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
+)");
+  ASSERT_TRUE(plain) << plain.status().text;
+  fxr::Renderer one = make_renderer(64, 32), each = make_renderer(64, 32);
+  ASSERT_TRUE(one.draw(plain.value(), "", meshes, cam));
+  for (const fxr::Mesh& m : meshes) ASSERT_TRUE(each.draw(plain.value(), "", m, m.world, cam));
+  EXPECT_EQ(one.rgba8(), each.rgba8());
+
+  auto post = fxr::Effect::from_string("post.fx", R"(
+texture Scene : RENDERCOLORTARGET;
+sampler SceneSampler = sampler_state { Texture = <Scene>; MinFilter = Point; MagFilter = Point; };
+float4 Black = {0, 0, 0, 0};
+float2 Size : VIEWPORTPIXELSIZE;
+struct V { float4 pos : POSITION; float2 uv : TEXCOORD0; };
+V VS(float3 p : POSITION, float2 uv : TEXCOORD0) { V o; o.pos = float4(p, 1); o.uv = uv + 0.5 / Size; return o; }
+float4 Copy(V i) : COLOR { return tex2D(SceneSampler, i.uv); }
+technique Main < string Script = "RenderColorTarget0=Scene; ClearSetColor=Black; Clear=Color; Clear=Depth;"
+    "ScriptExternal=color; RenderColorTarget0=; Pass=Post;"; > {
+  pass Post < string Script = "Draw=Buffer;"; > { CullMode = None; ZEnable = false;
+    VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 Copy(); } }
+)");
+  ASSERT_TRUE(post) << post.status().text;
+  fxr::Renderer r = make_renderer(64, 32);
+  ASSERT_TRUE(r.draw(post.value(), "", meshes, cam));
+  const std::vector<uint8_t> px = r.rgba8();
+  auto lit = [&](int x) { return px[size_t(16 * 64 + x) * 4] > 0; };
+  EXPECT_TRUE(lit(32 - 9)) << "the left sphere";  // x = -0.7 of a half-width of 2.49 at z = 0
+  EXPECT_TRUE(lit(32 + 9)) << "the right sphere";
+  EXPECT_FALSE(lit(32)) << "between them";
+}
+
 // d3d9-cases.md case 17, second half (pixelshader_blending_test): clear the target texture
 // to 0x00ffffff, a full-screen quad 0x80103000 with ONE/ZERO, a full-screen quad 0x80201000
 // with SRCALPHA/INVSRCALPHA, then the texture on the centre quad (-0.5..0.5). Probe the

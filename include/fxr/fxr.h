@@ -234,6 +234,11 @@ class Renderer {
   // World and the matrices derived from it; the camera to View and Projection.
   Status draw(Effect& effect, const std::string& technique, const Mesh& mesh, const Matrix& world,
               const Camera& camera, DrawTimings* timings = nullptr);
+  // The same for several meshes at once, each with its Mesh::world: mesh after mesh, every
+  // pass of each. A scripted technique (render-to-texture) runs its script once over all of
+  // them (Draw=Geometry and ScriptExternal draw every mesh), which one draw per mesh cannot.
+  Status draw(Effect& effect, const std::string& technique, const std::vector<Mesh>& meshes, const Camera& camera,
+              DrawTimings* timings = nullptr);
   int width() const;
   int height() const;
   // Pixels, row 0 at the top: RGBA 8-bit (A8R8G8B8 targets) or float (float targets).

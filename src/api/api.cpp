@@ -374,8 +374,11 @@ void Renderer::clear() { impl_->renderer->clear(); }
 int Renderer::width() const { return impl_->settings.width; }
 int Renderer::height() const { return impl_->settings.height; }
 
-Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& mesh, const Matrix& world,
-                      const Camera& camera, DrawTimings* timings) {
+namespace {
+
+// Renderer::draw of both kinds: every item in one host draw (so that a script runs once).
+Status draw_items(Renderer::Impl& impl, Effect& effect, const std::string& technique,
+                  const std::vector<host::DrawItem>& items, const Camera& camera, DrawTimings* timings) {
   set_float_environment();
   fx::Effect& fx = *effect.impl()->fx;
   fx::Diagnostics d;
@@ -390,12 +393,12 @@ Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& 
     return error_status("E4008", "no technique named '" + technique + "' (the effect has: " + names + ")",
                         effect.impl()->sm->name(1));
   }
-  impl_->renderer->set_texture_overrides(effect.impl()->texture_files);
+  impl.renderer->set_texture_overrides(effect.impl()->texture_files);
   host::FrameStats stats;
   host::Camera cam{to_mat(camera.view), to_mat(camera.projection)};
-  bool ok = impl_->renderer->draw(fx, *t, {host::DrawItem{&mesh.impl()->mesh, to_mat(world), {}}}, cam, d, &stats);
+  bool ok = impl.renderer->draw(fx, *t, items, cam, d, &stats);
   // Each unknown semantic and binding problem is reported once per renderer, not per draw.
-  host::Renderer& hr = *impl_->renderer;
+  host::Renderer& hr = *impl.renderer;
   for (size_t i = hr.unknown_reported; i < hr.unknown_semantics.size(); ++i)
     d.warning("W6001", fx::SourceLoc{},
               "semantic '" + hr.unknown_semantics[i] + "' is not bound by the host; the parameter keeps its value");
@@ -413,6 +416,21 @@ Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& 
   Status s = make_status(d, effect.impl()->sm.get());
   (void)ok;
   return s;
+}
+
+}  // namespace
+
+Status Renderer::draw(Effect& effect, const std::string& technique, const Mesh& mesh, const Matrix& world,
+                      const Camera& camera, DrawTimings* timings) {
+  return draw_items(*impl_, effect, technique, {host::DrawItem{&mesh.impl()->mesh, to_mat(world), {}}}, camera,
+                    timings);
+}
+
+Status Renderer::draw(Effect& effect, const std::string& technique, const std::vector<Mesh>& meshes,
+                      const Camera& camera, DrawTimings* timings) {
+  std::vector<host::DrawItem> items;
+  for (const Mesh& m : meshes) items.push_back(host::DrawItem{&m.impl()->mesh, to_mat(m.world), {}});
+  return draw_items(*impl_, effect, technique, items, camera, timings);
 }
 
 std::vector<uint8_t> Renderer::rgba8() const {

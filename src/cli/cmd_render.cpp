@@ -362,12 +362,10 @@ int prepare_scene(const SceneOptions& s, bool float_target, PreparedScene* out) 
 
 bool draw_scene(PreparedScene& p) {
   p.renderer->clear();
-  for (const Mesh& m : p.meshes) {
-    Status st = p.renderer->draw(*p.effect, p.technique, m, m.world, p.camera);
-    if (!st.text.empty()) print(st);
-    if (!st) return false;
-  }
-  return true;
+  // All meshes in one draw: a scripted effect runs its script once over the whole scene.
+  Status st = p.renderer->draw(*p.effect, p.technique, p.meshes, p.camera);
+  if (!st.text.empty()) print(st);
+  return bool(st);
 }
 
 int run_render(const RenderOptions& o) {
