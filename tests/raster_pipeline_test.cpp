@@ -270,9 +270,10 @@ TEST(PipelineDeterminism, IdenticalForAnyThreadCountAndTileSize) {
         EXPECT_TRUE(img == first) << "threads " << threads << " tile " << tile;
       }
     }
-    // Every build of the raster kernels (the batched blend path) this CPU runs.
-    for (interp::Isa isa : {interp::Isa::Generic, interp::Isa::Sse4, interp::Isa::Avx2,
-                            interp::Isa::Avx512}) {
+    // Every build of the raster kernels (batched blend, interpolation, coverage) this CPU
+    // runs, and their scalar twins (Isa::Scalar).
+    for (interp::Isa isa : {interp::Isa::Scalar, interp::Isa::Generic, interp::Isa::Sse4,
+                            interp::Isa::Avx2, interp::Isa::Avx512}) {
       if (!interp::isa_supported(isa)) continue;
       PipelineConfig cfg = testing::config(2, 16);
       cfg.isa = isa;
