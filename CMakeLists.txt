@@ -15,7 +15,7 @@ endif()
 option(FXR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FXR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FXR_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
-option(FXR_FUZZ "Build the libFuzzer target of the .fx front end (clang only; see fuzz/)" OFF)
+option(FXR_FUZZ "Build the libFuzzer targets of the .fx front end and the render path (clang only; see fuzz/)" OFF)
 
 # Numerics are part of the contract: no FMA contraction, no fast-math, so that every SIMD
 # width and the scalar twin produce identical bits. -fno-math-errno only lets sqrtf inline;
@@ -131,6 +131,11 @@ if(FXR_FUZZ)
   target_include_directories(fxr_fuzz_frontend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(fxr_fuzz_frontend PRIVATE fxr Threads::Threads)
   target_link_options(fxr_fuzz_frontend PRIVATE -fsanitize=fuzzer)
+  # The render path (fuzz/fx_render_fuzz.cpp has the command to run it).
+  add_executable(fxr_fuzz_render fuzz/fx_render_fuzz.cpp)
+  target_include_directories(fxr_fuzz_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(fxr_fuzz_render PRIVATE fxr Threads::Threads)
+  target_link_options(fxr_fuzz_render PRIVATE -fsanitize=fuzzer)
 endif()
 
 # ---- install: headers, the library, the program and a CMake package ------------------------
