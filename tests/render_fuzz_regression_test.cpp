@@ -104,3 +104,20 @@ TEST(RenderFuzzRegression, NestedLoopsStopAtTheCommandBudget) {
   EXPECT_EQ(one.failed, 0) << one.text;
 }
 
+// Render targets are bounded in all (1 GiB) as well as each (16384): a 4 GiB target is E6040
+// before anything is allocated. A MipLevels beyond int's range is the full chain.
+TEST(RenderFuzzRegression, RenderTargetsAreBoundedTogetherAndMipLevelsClamp) {
+  const fs::path file =
+      fs::path(FXR_SOURCE_DIR) /
+      "tests/data/fuzz_render_regressions/render_target_too_large_with_huge_miplevels.fx";
+  std::string text = read(file);
+  const Outcome big = render_like_the_fuzzer(text);
+  ASSERT_TRUE(big.loaded) << big.text;
+  EXPECT_EQ(big.failed, 1);
+  EXPECT_NE(big.text.find("error E6040"), std::string::npos) << big.text;
+  EXPECT_NE(big.text.find("need more than 1 GiB together"), std::string::npos) << big.text;
+  const std::string big_decl = "{16384, 16384}";
+  text.replace(text.find(big_decl), big_decl.size(), "{8, 8}");
+  const Outcome small = render_like_the_fuzzer(text);
+  EXPECT_EQ(small.failed, 0) << small.text;
+}

@@ -21,6 +21,9 @@ std::string without_prefix(const std::string& name) {
 }
 
 constexpr int kMaxTargetSize = 16384;
+// What all of an effect's targets may occupy together (16384 x 16384 float targets are 4 GiB
+// each: a bound per target alone does not bound the allocation).
+constexpr double kMaxTargetBytes = double(1u << 30);
 
 const fx::AnnotationValue* first_annotation(const fx::Parameter& p,
                                             std::initializer_list<const char*> names) {
@@ -91,6 +94,7 @@ bool EffectRenderTargets::create(const fx::Effect& effect, int vw, int vh, fx::D
   targets_.clear();
   textures_.clear();
   bool ok = true;
+  double bytes = 0;  // of the targets so far (kMaxTargetBytes)
   for (const fx::Parameter& p : effect.parameters()) {
     if (!is_render_target_parameter(p)) continue;
     RenderTargetTexture t;
@@ -130,6 +134,13 @@ bool EffectRenderTargets::create(const fx::Effect& effect, int vw, int vh, fx::D
     }
     t.width = int(w);
     t.height = int(h);
+    bytes += w * h * (t.is_depth ? 5.0 : 16.0);
+    if (bytes > kMaxTargetBytes) {
+      bad(first_annotation(p, {"Dimensions", "ViewportRatio", "Width"}),
+          "the effect's render targets need more than 1 GiB together (this one is " +
+              std::to_string(t.width) + " x " + std::to_string(t.height) + ")");
+      return false;
+    }
     const fx::AnnotationValue* fmt = first_annotation(p, {"Format"});
     const std::string fmt_name = fmt ? fmt->text : "";
     if (t.is_depth) {
@@ -162,11 +173,13 @@ bool EffectRenderTargets::create(const fx::Effect& effect, int vw, int vh, fx::D
       t.format = raster::color_format_info(cf).name;
       t.color = raster::RenderTarget(t.width, t.height, cf);
       const fx::AnnotationValue* levels = first_annotation(p, {"MipLevels", "Levels"});
-      t.mip_levels = levels && !levels->numbers.empty() ? int(levels->numbers[0]) : 1;
-      if (t.mip_levels < 0) {
+      const double level_count = levels && !levels->numbers.empty() ? levels->numbers[0] : 1.0;
+      // Compared as a double: int() of a NaN or of 1e30 is undefined behaviour.
+      if (!(level_count >= 0)) {
         bad(levels, "MipLevels must be 0 (the full chain) or more");
         continue;
       }
+      t.mip_levels = int(std::min(level_count, 64.0));
       const int full = texture::full_chain_length(t.width, t.height, 1);
       if (t.mip_levels == 0 || t.mip_levels > full) t.mip_levels = full;
     }

@@ -16,7 +16,9 @@
 //                              are rebuilt with the box filter after every write (as
 //                              D3DUSAGE_AUTOGENMIPMAP does).
 // Errors (E6040, at the parameter or the annotation): an unknown or wrong-kind format, a
-// size that is not positive or beyond 16384.
+// size that is not positive or beyond 16384, a MipLevels that is negative or not a number,
+// targets that together need more than 1 GiB (counted at 16 bytes a colour pixel and 5 a
+// depth pixel: an effect cannot make the renderer allocate without bound).
 //
 // Samplers read a colour target's contents as a texture (formats fill missing channels as
 // Direct3D 9 samples them: targets.h), as they were when the draw began: a pass that samples
