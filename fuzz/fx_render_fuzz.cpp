@@ -19,40 +19,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <vector>
 
-#include "fx/effect.h"
-#include "host/renderer.h"
-#include "host/script.h"
-#include "scene/mesh.h"
+#include "render_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  std::string text(reinterpret_cast<const char*>(data), size);
-  fxr::fx::EffectOptions opts;
-  opts.preprocess.defines = {{"FUZZ", "1"}};
-  fxr::fx::Diagnostics diags;
-  std::shared_ptr<fxr::fx::SourceManager> sm;
-  // A folder that does not exist: #include and texture files find nothing, so runs never
-  // read the disk.
-  auto fx = fxr::fx::Effect::load_text("/nonexistent/fuzz.fx", text, opts, diags, &sm);
-  if (!fx) return 0;
-
-  fxr::host::RenderSettings settings;
-  settings.width = settings.height = 8;
-  settings.threads = 1;
-  settings.tile_size = 8;
-  fxr::host::Renderer renderer(settings);
-  const fxr::scene::Mesh sphere = fxr::scene::make_sphere(1.0f, 6, 4);
-  const std::vector<fxr::host::DrawItem> items = {fxr::host::DrawItem{&sphere}};
-  const fxr::host::Camera camera = fxr::host::default_camera(settings.width, settings.height);
-  (void)fxr::host::script_technique(*fx, diags);
-  for (const fxr::fx::TechniqueModel& t : fx->techniques()) {
-    renderer.clear();
-    const size_t errors_before = diags.error_count();
-    // A failed draw must say why: a false without a new error is a bug, reported as a crash.
-    if (!renderer.draw(*fx, t, items, camera, diags) && diags.error_count() == errors_before)
-      __builtin_trap();
-  }
-  (void)diags.format(*sm);
+  const fxr::fuzz::RenderOutcome o =
+      fxr::fuzz::render_input(std::string(reinterpret_cast<const char*>(data), size));
+  // A failed draw must say why: a false without a new error is a bug, reported as a crash.
+  if (o.silent_failures > 0) __builtin_trap();
   return 0;
 }
