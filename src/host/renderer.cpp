@@ -83,15 +83,6 @@ float fetched_value(const Stream& s, int component, size_t v) {
   return component == 3 ? 1.0f : 0.0f;
 }
 
-void add_draw_stats(const raster::DrawStats& ds, raster::DrawStats* total) {
-  total->triangles_in += ds.triangles_in;
-  total->triangles_culled += ds.triangles_culled;
-  total->triangles_clipped += ds.triangles_clipped;
-  total->triangles_drawn += ds.triangles_drawn;
-  total->quads_shaded += ds.quads_shaded;
-  total->pixels_written += ds.pixels_written;
-}
-
 // "NORMAL0.y": a signature entry's component, as traces name it.
 std::string component_name(const std::string& semantic, int component) {
   return semantic + "." + "xyzw"[component & 3];
@@ -321,7 +312,7 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
   if (!draw_fixed_function(pipeline_, d, pass.loc, diags, &ds)) return false;
   if (stats) {
     stats->raster_ms += ms_since(t0);
-    add_draw_stats(ds, &stats->raster);
+    stats->raster += ds;
   }
   return true;
 }
@@ -672,7 +663,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   }
   if (stats) {
     stats->raster_ms += ms_since(t2);
-    add_draw_stats(ds, &stats->raster);
+    stats->raster += ds;
   }
   return true;
 }

@@ -17,15 +17,6 @@ constexpr uint32_t kMinChunkTriangles = 4096;
 constexpr uint32_t kStagingTriangles = 256;
 constexpr uint32_t kMinVertexTask = 16384;
 
-void add(DrawStats* to, const DrawStats& s) {
-  to->triangles_in += s.triangles_in;
-  to->triangles_clipped += s.triangles_clipped;
-  to->triangles_culled += s.triangles_culled;
-  to->triangles_drawn += s.triangles_drawn;
-  to->quads_shaded += s.quads_shaded;
-  to->pixels_written += s.pixels_written;
-}
-
 }  // namespace
 
 struct Pipeline::DrawScratch {
@@ -110,8 +101,8 @@ DrawStats Pipeline::draw(const DrawCall& call) {
     rasterize_tile(ctx, static_cast<int>(tile), worker, &scratch_->workers[worker]);
   });
 
-  for (size_t c = 0; c < num_chunks; ++c) add(&stats, chunks[c].batch.stats);
-  for (const TileScratch& w : scratch_->workers) add(&stats, w.stats);
+  for (size_t c = 0; c < num_chunks; ++c) stats += chunks[c].batch.stats;
+  for (const TileScratch& w : scratch_->workers) stats += w.stats;
   return stats;
 }
 

@@ -118,6 +118,16 @@ struct PipelineConfig {
 struct DrawStats {
   uint64_t triangles_in = 0, triangles_clipped = 0, triangles_culled = 0, triangles_drawn = 0;
   uint64_t quads_shaded = 0, pixels_written = 0;
+  // Sums of draws (the pipeline's chunks and workers, the host's passes).
+  DrawStats& operator+=(const DrawStats& s) {
+    triangles_in += s.triangles_in;
+    triangles_clipped += s.triangles_clipped;
+    triangles_culled += s.triangles_culled;
+    triangles_drawn += s.triangles_drawn;
+    quads_shaded += s.quads_shaded;
+    pixels_written += s.pixels_written;
+    return *this;
+  }
 };
 
 class ThreadPool;
