@@ -99,17 +99,6 @@ bool depth_passes_stored(const OutputMergerPlan& p, float z, uint32_t stored, ui
   return depth_compare(p, *out, stored);
 }
 
-// r g b a bytes of a pixel as one little-endian word, as float_to_unorm8 converts them;
-// written without branches so that loops over lanes vectorize.
-uint32_t pack_unorm8(float r, float g, float b, float a) {
-  auto cv = [](float x) {
-    float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
-    s = s < 1.0f ? s : 1.0f;
-    return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
-  };
-  return cv(r) | cv(g) << 8 | cv(b) << 16 | cv(a) << 24;
-}
-
 }  // namespace
 
 namespace {
@@ -292,48 +281,25 @@ bool merge_pixel(const OutputMergerPlan& p, int x, int y, const float rgba[4], f
   return true;
 }
 
-namespace {
-
-// The direct path over a batch: every lane converted in one vectorized loop, then depth
-// tested and stored quad by quad.
-uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
-  alignas(64) uint32_t packed[kBatchLanes];
-  const int n = 4 * b.num_quads;
-  const float* c = b.color;
-  for (int l = 0; l < n; ++l) {
-    packed[l] = pack_unorm8(c[l], c[kBatchLanes + l], c[2 * kBatchLanes + l], c[3 * kBatchLanes + l]);
-  }
-  RenderTarget& rt = *p.target;
-  uint64_t written = 0;
-  for (int q = 0; q < b.num_quads; ++q) {
-    unsigned live = static_cast<unsigned>(b.live >> (4 * q)) & 0xfu;
-    if (!live) continue;
-    if (p.depth_test && !b.depth_tested) {
-      live = depth_test_batch_quad(p, b, q, live);
-      if (!live) continue;
-    }
-    if (live == 0xfu) {  // both rows of the quad, two pixels each
-      std::memcpy(&rt.unorm8[pixel_index(rt.width, b.x[q], b.y[q]) * 4], &packed[4 * q], 8);
-      std::memcpy(&rt.unorm8[pixel_index(rt.width, b.x[q], b.y[q] + 1) * 4], &packed[4 * q + 2], 8);
-      written += 4;
-      continue;
-    }
-    for (int i = 0; i < 4; ++i) {
-      if (!(live & (1u << i))) continue;
-      size_t at = pixel_index(rt.width, b.x[q] + (i & 1), b.y[q] + (i >> 1)) * 4;
-      std::memcpy(&rt.unorm8[at], &packed[4 * q + i], 4);
-      ++written;
-    }
-  }
-  return written;
-}
-
-}  // namespace
-
 uint64_t merge_batch(const OutputMergerPlan& p, const MergeBatch& b) {
   if (p.direct) return merge_batch_direct(p, b);
   if (p.batched) return merge_batch_blend(p, b);
   return merge_batch_scalar(p, b);
+}
+
+uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
+  switch (p.isa) {
+    case interp::Isa::Sse4:
+      return sse4::merge_batch_direct(p, b);
+    case interp::Isa::Avx2:
+      return avx2::merge_batch_direct(p, b);
+    case interp::Isa::Avx512:
+      return avx512::merge_batch_direct(p, b);
+    case interp::Isa::Scalar:
+    case interp::Isa::Generic:
+      break;
+  }
+  return generic::merge_batch_direct(p, b);
 }
 
 uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {

@@ -153,6 +153,10 @@ struct MergeBatch {
   // The rasterizer already depth tested these lanes (early depth) and the draw writes no
   // depth, so the buffer is unchanged and the late test would repeat the same answer.
   bool depth_tested = false;
+  // The rasterizer's early depth test passed these lanes against the buffer as it was before
+  // this batch (OutputMergerPlan::early_depth); with zq set, the direct path then tests only
+  // pixels the batch covers twice (merge_direct_isa.cpp).
+  bool early_tested = false;
 };
 // The late depth test of quad q of a batch on its lanes `live` (plan.depth_test): the
 // stored-format depth from batch.zq (or computed from batch.z), tested and written through
@@ -181,6 +185,22 @@ namespace generic { uint64_t merge_batch_blend(const OutputMergerPlan&, const Me
 namespace sse4 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
 namespace avx2 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
 namespace avx512 { uint64_t merge_batch_blend(const OutputMergerPlan&, const MergeBatch&); }
+
+// merge_batch's path when plan.direct (merge_direct_isa.cpp, the build of plan.isa);
+// callable on its own for the tests.
+uint64_t merge_batch_direct(const OutputMergerPlan& plan, const MergeBatch& batch);
+namespace generic {
+uint64_t merge_batch_direct(const OutputMergerPlan&, const MergeBatch&);
+}
+namespace sse4 {
+uint64_t merge_batch_direct(const OutputMergerPlan&, const MergeBatch&);
+}
+namespace avx2 {
+uint64_t merge_batch_direct(const OutputMergerPlan&, const MergeBatch&);
+}
+namespace avx512 {
+uint64_t merge_batch_direct(const OutputMergerPlan&, const MergeBatch&);
+}
 
 // merge_batch through merge_quad only: the scalar twin of the batched paths.
 uint64_t merge_batch_scalar(const OutputMergerPlan& plan, const MergeBatch& batch);

@@ -184,6 +184,7 @@ void TileRasterizer::flush() {
   m.z = ps_.writes_depth ? s_.depth.data() : s_.z;
   m.zq = ctx_.need_z ? s_.zq : nullptr;
   m.depth_tested = ctx_.om.early_depth && !ctx_.om.depth_write;
+  m.early_tested = ctx_.om.early_depth;
   s_.stats.quads_shaded += static_cast<uint64_t>(nq);
   if (ctx_.trace) {
     s_.stats.pixels_written += traced_merge(m, b.live);

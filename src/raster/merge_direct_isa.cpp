@@ -1,0 +1,110 @@
+// The output merger's direct path (compiled once per ISA, like blend_batch_isa.cpp): A8R8G8B8
+// targets with no blending, no alpha test, no stencil, no sRGB and every channel written --
+// the opaque draws of most scenes. The batch is converted to bytes in one loop of constant
+// trip count (every lane: lanes past num_quads are converted and never stored), then depth
+// tested and stored quad by quad in submission order.
+//
+// The late depth test is skipped where it must repeat the early one. With early depth
+// (MergeBatch::early_tested) every live lane already passed the draw's depth function against
+// the buffer as it was before this batch, and nothing is merged between that test and this
+// merge (tile.cpp). Within the batch, quad q's late test reads what quads 0..q-1 wrote, which
+// differs from what the early test read only at a pixel an earlier quad of the batch also
+// covers. So when no pixel is covered twice (quads of one position from two triangles that
+// share an edge cover disjoint lanes), the late test passes every live lane and only the depth
+// write remains; otherwise the batch takes the full late test, quad by quad.
+//
+// merge_pixel is the scalar twin (through merge_batch_scalar); tests/raster_merge_direct_test.cpp
+// compares the two bit for bit on every ISA.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "raster/output_merger.h"
+
+#ifndef FXR_ISA
+#error "merge_direct_isa.cpp is compiled per ISA with FXR_ISA defined"
+#endif
+
+namespace fxr::raster::FXR_ISA {
+
+namespace {
+
+size_t pixel_index(int width, int x, int y) {
+  return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+}
+
+// float_to_unorm8 of one channel, without branches so the lane loop vectorizes.
+uint32_t unorm8_bits(float x) {
+  float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
+  s = s < 1.0f ? s : 1.0f;
+  return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
+}
+
+unsigned quad_lanes(uint64_t live, int q) {
+  return static_cast<unsigned>(live >> (4 * q)) & 0xfu;
+}
+
+// Whether two quads of the batch cover the same pixel (same position, a common live lane).
+bool pixel_covered_twice(const MergeBatch& b) {
+  uint64_t seen = 0;  // positions modulo 16 x 16 pixels: a cheap filter before the exact test
+  for (int q = 0; q < b.num_quads; ++q) {
+    const unsigned m = quad_lanes(b.live, q);
+    if (!m) continue;
+    const uint64_t bit = uint64_t{1} << ((b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3);
+    if (seen & bit) {
+      for (int k = 0; k < q; ++k) {
+        if (b.x[k] == b.x[q] && b.y[k] == b.y[q] && (quad_lanes(b.live, k) & m)) return true;
+      }
+    }
+    seen |= bit;
+  }
+  return false;
+}
+
+// Stores the lanes `m` of quad q: 4-byte pixels in rows of `stride` pixels (colour or depth).
+void store_quad(uint8_t* base, int stride, int x, int y, unsigned m, const uint32_t* lanes) {
+  if (m == 0xfu) {  // live lanes lie inside the target, so a full quad has both rows
+    std::memcpy(base + pixel_index(stride, x, y) * 4, lanes, 8);
+    std::memcpy(base + pixel_index(stride, x, y + 1) * 4, lanes + 2, 8);
+    return;
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (m >> i & 1u)
+      std::memcpy(base + pixel_index(stride, x + (i & 1), y + (i >> 1)) * 4, lanes + i, 4);
+  }
+}
+
+}  // namespace
+
+uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
+  alignas(64) uint32_t packed[kBatchLanes];
+  const float* c = b.color;
+  for (int l = 0; l < kBatchLanes; ++l) {
+    packed[l] = unorm8_bits(c[l]) | unorm8_bits(c[kBatchLanes + l]) << 8 |
+                unorm8_bits(c[2 * kBatchLanes + l]) << 16 |
+                unorm8_bits(c[3 * kBatchLanes + l]) << 24;
+  }
+  RenderTarget& rt = *p.target;
+  bool late_test = p.depth_test && !b.depth_tested;
+  const bool write_only =
+      late_test && p.depth_write && b.early_tested && b.zq && !pixel_covered_twice(b);
+  if (write_only) late_test = false;
+  uint64_t written = 0;
+  for (int q = 0; q < b.num_quads; ++q) {
+    unsigned m = quad_lanes(b.live, q);
+    if (!m) continue;
+    if (late_test) {
+      m = depth_test_batch_quad(p, b, q, m);
+      if (!m) continue;
+    } else if (write_only) {
+      DepthStencil& ds = *p.depth_stencil;
+      store_quad(reinterpret_cast<uint8_t*>(ds.depth.data()), ds.width, b.x[q], b.y[q], m,
+                 b.zq + 4 * q);
+    }
+    store_quad(rt.unorm8.data(), rt.width, b.x[q], b.y[q], m, packed + 4 * q);
+    written += static_cast<uint64_t>(__builtin_popcount(m));
+  }
+  return written;
+}
+
+}  // namespace fxr::raster::FXR_ISA
