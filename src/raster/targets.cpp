@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 
 #include "raster/formats.h"
 
@@ -10,6 +11,19 @@ namespace fxr::raster {
 namespace {
 size_t pixel_count(int w, int h) {
   return w > 0 && h > 0 ? static_cast<size_t>(w) * static_cast<size_t>(h) : 0;
+}
+
+// Fills `bytes` bytes at dst with copies of the `unit`-byte pattern already at dst: memcpy of
+// the filled part onto the next, doubling, so a frame's clear runs at memcpy speed (an element
+// loop here was a few per cent of a light frame).
+void fill_repeating(uint8_t* dst, size_t unit, size_t bytes) {
+  if (bytes < unit) return;
+  size_t filled = unit;
+  while (filled < bytes) {
+    const size_t n = std::min(filled, bytes - filled);
+    std::memcpy(dst + filled, dst, n);
+    filled += n;
+  }
 }
 }  // namespace
 
@@ -39,13 +53,17 @@ void RenderTarget::clear(const float rgba[4]) {
       const bool kept = (info.channels & (1u << c)) || (info.luminance && c < 3);
       v[c] = kept ? float_to_unorm8(src[c]) : uint8_t{255};
     }
-    for (size_t i = 0; i + 4 <= unorm8.size(); i += 4) std::copy(v, v + 4, unorm8.begin() + i);
+    if (unorm8.size() < 4) return;
+    std::memcpy(unorm8.data(), v, 4);
+    fill_repeating(unorm8.data(), 4, unorm8.size() / 4 * 4);
     return;
   }
   float v[4];
   for (int c = 0; c < 4; ++c)
     v[c] = info.channels & (1u << c) ? store_float_channel(info.store, src[c]) : 1.0f;
-  for (size_t i = 0; i + 4 <= floats.size(); i += 4) std::copy(v, v + 4, floats.begin() + i);
+  if (floats.size() < 4) return;
+  std::memcpy(floats.data(), v, sizeof v);
+  fill_repeating(reinterpret_cast<uint8_t*>(floats.data()), sizeof v, floats.size() / 4 * sizeof v);
 }
 
 void RenderTarget::read(int x, int y, float rgba[4]) const {
@@ -60,8 +78,12 @@ DepthStencil::DepthStencil(int w, int h, DepthFormat f) : width(w), height(h), f
 }
 
 void DepthStencil::clear(float z, uint8_t s) {
-  std::fill(depth.begin(), depth.end(), quantize_depth(z, format));
-  std::fill(stencil.begin(), stencil.end(), s);
+  if (!depth.empty()) {
+    depth[0] = quantize_depth(z, format);
+    fill_repeating(reinterpret_cast<uint8_t*>(depth.data()), sizeof(uint32_t),
+                   depth.size() * sizeof(uint32_t));
+  }
+  if (!stencil.empty()) std::memset(stencil.data(), s, stencil.size());
 }
 
 float DepthStencil::read_depth(int x, int y) const {
