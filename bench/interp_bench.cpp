@@ -13,6 +13,7 @@
 
 #include "fx/effect.h"
 #include "interp/machine.h"
+#include "raster/pipeline.h"
 
 #ifndef FXR_SHARED_DIR
 #error "FXR_SHARED_DIR names ../shared"
@@ -36,6 +37,7 @@ std::unique_ptr<fx::LoweredShader> peer_pixel_shader(const std::string& effect_n
 }
 
 void run_shader(benchmark::State& state, const std::string& effect_name, interp::Isa isa) {
+  raster::set_thread_float_environment();  // as on every fxr worker: FTZ and DAZ
   std::unique_ptr<fx::LoweredShader> ps = peer_pixel_shader(effect_name);
   if (!ps) {
     state.SkipWithError("the effect did not compile");
@@ -60,6 +62,34 @@ void run_shader(benchmark::State& state, const std::string& effect_name, interp:
   state.counters["instructions"] = double(ps->program.code.size());
 }
 
+// 128 instructions of one op over 64 lanes, each reading the inputs and the previous result
+// (registers cycle through 8): the interpreter's cost per instruction for that op.
+void run_op_chain(benchmark::State& state, interp::Op op, interp::Isa isa) {
+  raster::set_thread_float_environment();
+  interp::Program p;
+  p.input_regs = {0, 1, 2};
+  p.num_regs = 11;
+  for (int k = 0; k < 128; ++k) {
+    const uint16_t d = static_cast<uint16_t>(3 + k % 8);
+    const uint16_t prev = static_cast<uint16_t>(k ? 3 + (k - 1) % 8 : 0);
+    p.code.push_back(interp::Instr{op, d, prev, 1, 2});
+  }
+  p.output_regs = {3};
+  p.finalize();
+  std::vector<float> inputs(3 * interp::kMaxLanes, 0.5f);
+  const float* ptrs[3] = {inputs.data(), inputs.data() + interp::kMaxLanes,
+                          inputs.data() + 2 * interp::kMaxLanes};
+  interp::Machine m(isa);
+  for (auto _ : state) {
+    uint64_t live = ~uint64_t{0};
+    m.run(p, ptrs, interp::kMaxLanes, &live);
+    benchmark::DoNotOptimize(m.output(p, 0)[0]);
+  }
+  state.counters["ns_per_instruction"] =
+      benchmark::Counter(128.0 * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void register_all() {
   const struct {
     const char* name;
@@ -68,6 +98,19 @@ void register_all() {
               {"sse4", interp::Isa::Sse4},
               {"avx2", interp::Isa::Avx2},
               {"avx512", interp::Isa::Avx512}};
+  const struct {
+    const char* name;
+    interp::Op op;
+  } ops[] = {{"mul", interp::Op::mul}, {"mad", interp::Op::mad},       {"max", interp::Op::max},
+             {"sat", interp::Op::sat}, {"nrmrsq", interp::Op::nrmrsq}, {"pow", interp::Op::pow}};
+  for (const auto& o : ops) {
+    for (const auto& i : isas) {
+      if (!interp::isa_supported(i.isa)) continue;
+      benchmark::RegisterBenchmark(
+          (std::string("InterpOp/") + o.name + "/" + i.name).c_str(),
+          [op = o.op, isa = i.isa](benchmark::State& s) { run_op_chain(s, op, isa); });
+    }
+  }
   for (const char* fx : {"fill.fx", "phong_ps.fx"}) {
     for (const auto& i : isas) {
       if (!interp::isa_supported(i.isa)) continue;

@@ -26,67 +26,111 @@ namespace {
 
 namespace {
 
-// One instruction over n lanes (kN: n as a constant, 0 when it is not).
+// One instruction over n lanes (kN: n as a constant, 0 when it is not), as one small function
+// per opcode reached through a table. A single function with a switch over every opcode was
+// measured slower: its frame is sized and realigned for the largest case (pow, sin) on every
+// call, which cost more than a 64-lane mul itself.
+using OpFn = void (*)(const Program& p, const Instr& in, float* const* R, int n_dyn, uint64_t* live,
+                      const Sampler* const* samplers);
+
+#define FXR_LANE_OP(name, expr)                                                          \
+  template <int kN>                                                                      \
+  void op_##name(const Program&, const Instr& in, float* const* R, int n_dyn, uint64_t*, \
+                 const Sampler* const*) {                                                \
+    const int n = kN ? kN : n_dyn;                                                       \
+    float* d = R[in.d];                                                                  \
+    const float* a = R[in.a];                                                            \
+    const float* b = R[in.b];                                                            \
+    const float* c = R[in.c];                                                            \
+    (void)b;                                                                             \
+    (void)c;                                                                             \
+    for (int base = 0; base < n; base += kLaneChunk) {                                   \
+      float t[kLaneChunk];                                                               \
+      for (int l = 0; l < kLaneChunk; ++l) {                                             \
+        const float A = a[base + l];                                                     \
+        const float B = b[base + l];                                                     \
+        const float C = c[base + l];                                                     \
+        (void)B;                                                                         \
+        (void)C;                                                                         \
+        t[l] = (expr);                                                                   \
+      }                                                                                  \
+      __builtin_memcpy(d + base, t, sizeof t);                                           \
+    }                                                                                    \
+  }
+#include "interp/op_semantics.inc"
+#undef FXR_LANE_OP
+
+// Lanes 4q..4q+3 are the quad's TL, TR, BL, BR pixels; each row gets its own difference (fine
+// derivatives), helpers included.
+template <int kN>
+void op_dsx(const Program&, const Instr& in, float* const* R, int n_dyn, uint64_t*,
+            const Sampler* const*) {
+  const int n = kN ? kN : n_dyn;
+  float* d = R[in.d];
+  const float* a = R[in.a];
+  for (int q = 0; q < n; q += 4) {
+    float top = a[q + 1] - a[q + 0], bottom = a[q + 3] - a[q + 2];
+    d[q + 0] = top;
+    d[q + 1] = top;
+    d[q + 2] = bottom;
+    d[q + 3] = bottom;
+  }
+}
+
+template <int kN>
+void op_dsy(const Program&, const Instr& in, float* const* R, int n_dyn, uint64_t*,
+            const Sampler* const*) {
+  const int n = kN ? kN : n_dyn;
+  float* d = R[in.d];
+  const float* a = R[in.a];
+  for (int q = 0; q < n; q += 4) {
+    float left = a[q + 2] - a[q + 0], right = a[q + 3] - a[q + 1];
+    d[q + 0] = left;
+    d[q + 1] = right;
+    d[q + 2] = left;
+    d[q + 3] = right;
+  }
+}
+
+template <int kN>
+void op_kill(const Program&, const Instr& in, float* const* R, int n_dyn, uint64_t* live,
+             const Sampler* const*) {
+  const int n = kN ? kN : n_dyn;
+  const float* a = R[in.a];
+  uint64_t kill_bits = 0;
+  for (int l = 0; l < n; ++l) kill_bits |= uint64_t(a[l] != 0.0f) << l;
+  *live &= ~kill_bits;
+}
+
+template <int kN>
+void op_tex(const Program& p, const Instr& in, float* const* R, int n_dyn, uint64_t*,
+            const Sampler* const* samplers) {
+  run_texture(p, in, R, kN ? kN : n_dyn, samplers);
+}
+
+void op_none(const Program&, const Instr&, float* const*, int, uint64_t*, const Sampler* const*) {}
+
+template <int kN>
+struct OpTable {
+  OpFn fn[static_cast<size_t>(Op::Count) + 1];
+  constexpr OpTable() : fn() {
+    for (OpFn& f : fn) f = op_none;
+#define FXR_LANE_OP(name, expr) fn[static_cast<size_t>(Op::name)] = op_##name<kN>;
+#include "interp/op_semantics.inc"
+#undef FXR_LANE_OP
+    fn[static_cast<size_t>(Op::dsx)] = op_dsx<kN>;
+    fn[static_cast<size_t>(Op::dsy)] = op_dsy<kN>;
+    fn[static_cast<size_t>(Op::kill)] = op_kill<kN>;
+    fn[static_cast<size_t>(Op::tex)] = op_tex<kN>;
+  }
+};
+template <int kN>
+constexpr OpTable<kN> kOps{};
+
 template <int kN>
 inline void run_single(const Program& p, const Instr& in, float* const* R, int n_dyn,
                        uint64_t* live, const Sampler* const* samplers) {
-  const int n = kN ? kN : n_dyn;
-  {
-    float* d = R[in.d];
-    const float* a = R[in.a];
-    const float* b = R[in.b];
-    const float* c = R[in.c];
-    switch (in.op) {
-#define FXR_LANE_OP(name, expr)                        \
-  case Op::name:                                       \
-    for (int base = 0; base < n; base += kLaneChunk) { \
-      float t[kLaneChunk];                             \
-      for (int l = 0; l < kLaneChunk; ++l) {           \
-        const float A = a[base + l];                   \
-        const float B = b[base + l];                   \
-        const float C = c[base + l];                   \
-        (void)B;                                       \
-        (void)C;                                       \
-        t[l] = (expr);                                 \
-      }                                                \
-      __builtin_memcpy(d + base, t, sizeof t);         \
-    }                                                  \
-    break;
-#include "interp/op_semantics.inc"
-#undef FXR_LANE_OP
-      case Op::dsx:
-        // Lanes 4q..4q+3 are the quad's TL, TR, BL, BR pixels; each row gets its own
-        // difference (fine derivatives), helpers included.
-        for (int q = 0; q < n; q += 4) {
-          float top = a[q + 1] - a[q + 0], bottom = a[q + 3] - a[q + 2];
-          d[q + 0] = top;
-          d[q + 1] = top;
-          d[q + 2] = bottom;
-          d[q + 3] = bottom;
-        }
-        break;
-      case Op::dsy:
-        for (int q = 0; q < n; q += 4) {
-          float left = a[q + 2] - a[q + 0], right = a[q + 3] - a[q + 1];
-          d[q + 0] = left;
-          d[q + 1] = right;
-          d[q + 2] = left;
-          d[q + 3] = right;
-        }
-        break;
-      case Op::kill: {
-        uint64_t kill_bits = 0;
-        for (int l = 0; l < n; ++l) kill_bits |= uint64_t(a[l] != 0.0f) << l;
-        *live &= ~kill_bits;
-        break;
-      }
-      case Op::tex:
-        run_texture(p, in, R, n, samplers);
-        break;
-      case Op::Count:
-        break;
-    }
-  }
+  kOps<kN>.fn[static_cast<size_t>(in.op)](p, in, R, n_dyn, live, samplers);
 }
 
 // mul t, a, b; mad t, x, y, t ... (count terms): t = ((a b + x1 y1) + x2 y2) + ..., as the
