@@ -34,9 +34,17 @@ Renderer::Renderer(const RenderSettings& s)
 
 Renderer::~Renderer() = default;
 
+// In bands of rows on the pipeline's workers: a frame's clear is memory bound, and one thread
+// alone does not reach the bandwidth two do.
 void Renderer::clear() {
-  target_.clear(settings_.clear_color);
-  depth_.clear(settings_.clear_depth, 0);
+  constexpr int kBandRows = 64;
+  const int rows = std::max(target_.height, depth_.height);
+  const size_t bands = size_t((rows + kBandRows - 1) / kBandRows);
+  pipeline_.parallel_for(bands, [&](size_t band, unsigned) {
+    const int y0 = int(band) * kBandRows, y1 = y0 + kBandRows;
+    target_.clear_rows(settings_.clear_color, y0, y1);
+    depth_.clear_rows(settings_.clear_depth, 0, y0, y1);
+  });
 }
 
 namespace {

@@ -43,6 +43,15 @@ RenderTarget::RenderTarget(int w, int h, ColorFormat f) : width(w), height(h), f
 }
 
 void RenderTarget::clear(const float rgba[4]) {
+  clear_rows(rgba, 0, height);
+}
+
+void RenderTarget::clear_rows(const float rgba[4], int y0, int y1) {
+  y0 = std::max(y0, 0);
+  y1 = std::min(y1, height);
+  if (y0 >= y1 || width <= 0) return;
+  const size_t first = static_cast<size_t>(y0) * static_cast<size_t>(width);
+  const size_t count = static_cast<size_t>(y1 - y0) * static_cast<size_t>(width);
   const ColorFormatInfo& info = color_format_info(format);
   float src[4];
   for (int c = 0; c < 4; ++c) src[c] = rgba[c];
@@ -53,17 +62,17 @@ void RenderTarget::clear(const float rgba[4]) {
       const bool kept = (info.channels & (1u << c)) || (info.luminance && c < 3);
       v[c] = kept ? float_to_unorm8(src[c]) : uint8_t{255};
     }
-    if (unorm8.size() < 4) return;
-    std::memcpy(unorm8.data(), v, 4);
-    fill_repeating(unorm8.data(), 4, unorm8.size() / 4 * 4);
+    uint8_t* dst = unorm8.data() + first * 4;
+    std::memcpy(dst, v, 4);
+    fill_repeating(dst, 4, count * 4);
     return;
   }
   float v[4];
   for (int c = 0; c < 4; ++c)
     v[c] = info.channels & (1u << c) ? store_float_channel(info.store, src[c]) : 1.0f;
-  if (floats.size() < 4) return;
-  std::memcpy(floats.data(), v, sizeof v);
-  fill_repeating(reinterpret_cast<uint8_t*>(floats.data()), sizeof v, floats.size() / 4 * sizeof v);
+  uint8_t* dst = reinterpret_cast<uint8_t*>(floats.data() + first * 4);
+  std::memcpy(dst, v, sizeof v);
+  fill_repeating(dst, sizeof v, count * sizeof v);
 }
 
 void RenderTarget::read(int x, int y, float rgba[4]) const {
@@ -78,12 +87,19 @@ DepthStencil::DepthStencil(int w, int h, DepthFormat f) : width(w), height(h), f
 }
 
 void DepthStencil::clear(float z, uint8_t s) {
-  if (!depth.empty()) {
-    depth[0] = quantize_depth(z, format);
-    fill_repeating(reinterpret_cast<uint8_t*>(depth.data()), sizeof(uint32_t),
-                   depth.size() * sizeof(uint32_t));
-  }
-  if (!stencil.empty()) std::memset(stencil.data(), s, stencil.size());
+  clear_rows(z, s, 0, height);
+}
+
+void DepthStencil::clear_rows(float z, uint8_t s, int y0, int y1) {
+  y0 = std::max(y0, 0);
+  y1 = std::min(y1, height);
+  if (y0 >= y1 || width <= 0) return;
+  const size_t first = static_cast<size_t>(y0) * static_cast<size_t>(width);
+  const size_t count = static_cast<size_t>(y1 - y0) * static_cast<size_t>(width);
+  depth[first] = quantize_depth(z, format);
+  fill_repeating(reinterpret_cast<uint8_t*>(depth.data() + first), sizeof(uint32_t),
+                 count * sizeof(uint32_t));
+  std::memset(stencil.data() + first, s, count);
 }
 
 float DepthStencil::read_depth(int x, int y) const {

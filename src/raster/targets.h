@@ -38,6 +38,8 @@ struct RenderTarget {
   RenderTarget(int w, int h, ColorFormat f);
   // Writes the format's channels of every pixel (converted as the output merger stores them).
   void clear(const float rgba[4]);
+  // clear() of rows [y0, y1) only (clamped to the target), so that workers can clear bands.
+  void clear_rows(const float rgba[4], int y0, int y1);
   // The stored colour of pixel (x, y) as float (unorm8 divided by 255).
   void read(int x, int y, float rgba[4]) const;
 };
@@ -52,6 +54,7 @@ struct DepthStencil {
   DepthStencil() = default;
   DepthStencil(int w, int h, DepthFormat f);
   void clear(float z, uint8_t s);
+  void clear_rows(float z, uint8_t s, int y0, int y1);  // rows [y0, y1), clamped
   // Stored depth of pixel (x, y) as float in [0, 1].
   float read_depth(int x, int y) const;
 };
