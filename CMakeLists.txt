@@ -79,7 +79,9 @@ target_include_directories(fxr PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(fxr PRIVATE Threads::Threads glm::glm TinyGLTF::TinyGLTF PkgConfig::OIIO)
 
 # One object library per ISA. The kernels are plain C++ loops over a fixed lane count; the
-# compiler vectorizes them for the ISA. Results are identical across ISAs (IEEE ops only).
+# compiler vectorizes them for the ISA (-fopenmp-simd: the interpreter's lane loops carry
+# `omp simd`, without which GCC left the AVX2 and SSE builds of the select-based ops scalar;
+# it only enables the pragma, no OpenMP runtime). Results are identical across ISAs (IEEE ops only).
 set(FXR_ISAS sse4 avx2 avx512)
 set(FXR_ISA_FLAGS_sse4 -msse4.2)
 set(FXR_ISA_FLAGS_avx2 -mavx2 -mno-fma)
@@ -91,7 +93,7 @@ foreach(isa IN LISTS FXR_ISAS)
   add_library(fxr_isa_${isa} OBJECT ${FXR_ISA_SOURCES})
   # -O3: GCC 12's -O2 uses the "very cheap" vectorizer cost model, which leaves the
   # if-converted transcendental lane functions scalar.
-  target_compile_options(fxr_isa_${isa} PRIVATE ${FXR_ISA_FLAGS_${isa}} $<$<CONFIG:Release>:-O3>)
+  target_compile_options(fxr_isa_${isa} PRIVATE ${FXR_ISA_FLAGS_${isa}} -fopenmp-simd $<$<CONFIG:Release>:-O3>)
   target_compile_definitions(fxr_isa_${isa} PRIVATE FXR_ISA=${isa} FXR_ISA_NAME="${isa}")
   target_include_directories(fxr_isa_${isa} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -102,6 +104,7 @@ endforeach()
 if(FXR_ISA_SOURCES)
   add_library(fxr_isa_generic OBJECT ${FXR_ISA_SOURCES})
   target_compile_definitions(fxr_isa_generic PRIVATE FXR_ISA=generic FXR_ISA_NAME="generic")
+  target_compile_options(fxr_isa_generic PRIVATE -fopenmp-simd)
   target_include_directories(fxr_isa_generic PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                      ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_sources(fxr PRIVATE $<TARGET_OBJECTS:fxr_isa_generic>)

@@ -46,7 +46,7 @@ using OpFn = void (*)(const Program& p, const Instr& in, float* const* R, int n_
     (void)c;                                                                             \
     for (int base = 0; base < n; base += kLaneChunk) {                                   \
       float t[kLaneChunk];                                                               \
-      for (int l = 0; l < kLaneChunk; ++l) {                                             \
+      _Pragma("omp simd") for (int l = 0; l < kLaneChunk; ++l) {                         \
         const float A = a[base + l];                                                     \
         const float B = b[base + l];                                                     \
         const float C = c[base + l];                                                     \
