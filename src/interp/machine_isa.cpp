@@ -170,6 +170,7 @@ inline void run_norm3(const Instr* c, float* const* R, int n_dyn) {
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[0][base + l] * y[0][base + l];
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[1][base + l] * y[1][base + l] + t[l];
     for (int l = 0; l < kLaneChunk; ++l) t[l] = x[2][base + l] * y[2][base + l] + t[l];
+#pragma omp simd
     for (int l = 0; l < kLaneChunk; ++l) r[l] = kFast ? lane_nrmrsq_fast(t[l]) : lane_nrmrsq(t[l]);
     for (int l = 0; l < kLaneChunk; ++l) {
       o0[l] = m[0][base + l] * r[l];
