@@ -2,6 +2,7 @@
 #include <fxr/fxr.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -194,4 +195,134 @@ TEST(Api, MatrixHelpersFollowD3dx) {
   fxr::Matrix p = fxr::perspective_fov_lh(0.785398163f, 1.0f, 0.1f, 100.0f);
   EXPECT_EQ(p, c.projection);
   fxr::set_float_environment();
+}
+
+namespace {
+
+// Layers as blend.fx draws them, plus a second pass that tests depth against what the first
+// wrote, and a fixed-function pass between shader passes (drawn at once, in order).
+const char* kLayers = R"(
+float4x4 WVP : WorldViewProjection;
+float4 LayerColor = {1, 1, 1, 0.25};
+float Shift = 0;
+struct V { float4 p : POSITION; float2 uv : TEXCOORD0; };
+V VS(float4 p : POSITION, float2 uv : TEXCOORD0) { V o; o.p = mul(p, WVP); o.p.x += Shift * o.p.w; o.uv = uv; return o; }
+float4 PS(float2 uv : TEXCOORD0) : COLOR { return float4(LayerColor.rgb * (0.5 + 0.5 * uv.x), LayerColor.a); }
+float4 Flat() : COLOR { return float4(0.1, 0.9, 0.2, 0.5); }
+technique Blend { pass P0 { ZEnable = TRUE; ZWriteEnable = FALSE; ZFunc = LESSEQUAL; CullMode = NONE;
+  AlphaBlendEnable = TRUE; SrcBlend = SRCALPHA; DestBlend = INVSRCALPHA;
+  VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }
+technique Mixed {
+  pass P0 { ZEnable = TRUE; ZWriteEnable = TRUE; ZFunc = LESS; CullMode = NONE; AlphaBlendEnable = TRUE;
+    SrcBlend = SRCALPHA; DestBlend = INVSRCALPHA; VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); }
+  pass P1 { ZFunc = LESSEQUAL; SrcBlend = ONE; DestBlend = ONE; VertexShader = compile vs_2_0 VS();
+    PixelShader = compile ps_2_0 Flat(); }
+  pass P2 { ZFunc = LESSEQUAL; VertexShader = NULL; PixelShader = NULL; ColorOp[0] = SELECTARG1;
+    ColorArg1[0] = DIFFUSE; AlphaOp[0] = SELECTARG1; AlphaArg1[0] = DIFFUSE; }
+}
+)";
+
+struct Layer {
+  fxr::Matrix world;
+  std::vector<float> colour, shift;
+};
+
+std::vector<Layer> layers(int n) {
+  std::vector<Layer> out;
+  for (int i = 0; i < n; ++i) {
+    const float t = float(i) / float(n);
+    const float z = 0.5f - 0.4f * t;
+    out.push_back(
+        {fxr::multiply(fxr::scaling(0.6f + 0.3f * t, 0.5f + 0.4f * t, 1.0f),
+                       fxr::translation(0.0f, 0.0f, z)),
+         {0.5f + 0.5f * std::cos(6.2831853f * t), 0.25f + 0.5f * t, 1.0f - t, 0.2f + 0.6f * t},
+         {0.3f * t - 0.15f}});
+  }
+  return out;
+}
+
+struct Frame {
+  std::vector<uint8_t> rgba;
+  std::vector<float> depth;
+};
+
+// The layers drawn with Effect::set between draws, or in one draw with per-item parameters.
+Frame draw_layers(const std::string& technique, int n, bool items, unsigned threads, int tile) {
+  auto e = fxr::Effect::from_string("layers.fx", kLayers);
+  EXPECT_TRUE(e) << e.status().text;
+  fxr::RenderOptions o;
+  o.width = 96;
+  o.height = 80;
+  o.threads = threads;
+  o.tile_size = tile;
+  auto r = fxr::Renderer::create(o);
+  EXPECT_TRUE(r) << r.status().text;
+  auto quad = fxr::primitive("quad");
+  EXPECT_TRUE(quad) << quad.status().text;
+  const fxr::Camera cam = fxr::Camera::default_for(o.width, o.height);
+  const std::vector<Layer> ls = layers(n);
+  if (items) {
+    std::vector<fxr::DrawItem> list;
+    for (const Layer& l : ls)
+      list.push_back({&quad.value(), l.world, {{"LayerColor", l.colour}, {"Shift", l.shift}}});
+    fxr::Status st = r->draw(e.value(), technique, list, cam);
+    EXPECT_TRUE(st) << st.text;
+    // The effect's own values are back.
+    for (const fxr::ParameterInfo& p : e->parameters()) {
+      if (p.name == "LayerColor") {
+        EXPECT_EQ(p.value, (std::vector<float>{1, 1, 1, 0.25f}));
+      }
+    }
+  } else {
+    for (const Layer& l : ls) {
+      EXPECT_TRUE(e->set("LayerColor", l.colour));
+      EXPECT_TRUE(e->set("Shift", l.shift));
+      fxr::Status st = r->draw(e.value(), technique, quad.value(), l.world, cam);
+      EXPECT_TRUE(st) << st.text;
+    }
+  }
+  return Frame{r->rgba8(), r->depth()};
+}
+
+}  // namespace
+
+TEST(Api, DrawItemsWithParametersMatchSeparateDraws) {
+  for (const char* technique : {"Blend", "Mixed"}) {
+    const Frame one = draw_layers(technique, 16, false, 1, 64);
+    for (unsigned threads : {1u, 2u}) {
+      for (int tile : {16, 64}) {
+        const Frame many = draw_layers(technique, 16, true, threads, tile);
+        EXPECT_EQ(many.rgba, one.rgba) << technique << " threads " << threads << " tile " << tile;
+        EXPECT_EQ(many.depth, one.depth) << technique << " threads " << threads << " tile " << tile;
+      }
+    }
+  }
+  // More items than the renderer queues and distinct values for more shaders than its compile
+  // cache keeps (it is cleared while earlier items still wait to be rasterized).
+  const Frame one = draw_layers("Blend", 300, false, 2, 64);
+  const Frame many = draw_layers("Blend", 300, true, 2, 64);
+  EXPECT_EQ(many.rgba, one.rgba);
+  const Frame empty = draw_layers("Blend", 0, true, 2, 64);
+  EXPECT_NE(empty.rgba, one.rgba);
+}
+
+TEST(Api, DrawItemsCheckTheirParameters) {
+  auto e = fxr::Effect::from_string("layers.fx", kLayers);
+  ASSERT_TRUE(e) << e.status().text;
+  auto r = fxr::Renderer::create({});
+  ASSERT_TRUE(r);
+  auto quad = fxr::primitive("quad");
+  ASSERT_TRUE(quad);
+  const fxr::Camera cam = fxr::Camera::default_for(512, 512);
+  fxr::Status st =
+      r->draw(e.value(), "", {fxr::DrawItem{&quad.value(), fxr::identity(), {{"Nope", {1}}}}}, cam);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.diagnostics[0].code, "E6010");
+  st = r->draw(e.value(), "",
+               {fxr::DrawItem{&quad.value(), fxr::identity(), {{"LayerColor", {1, 2}}}}}, cam);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.diagnostics[0].code, "E6011");
+  st = r->draw(e.value(), "", {fxr::DrawItem{nullptr, fxr::identity(), {}}}, cam);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(r->rgba8(), fxr::Renderer::create({}).value().rgba8());  // nothing was drawn
 }

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "raster/reference_raster.h"
@@ -349,6 +351,101 @@ TEST(PipelineInterpolation, FlatTakesTheFirstVertexAndVPosIsInteger) {
   EXPECT_EQ(c[2], 3.0f);
   s.rt.read(14, 13, c);  // second triangle (1, 3, 2): vertex 1
   EXPECT_EQ(c[0], 0.5f);
+}
+
+}  // namespace
+}  // namespace fxr::raster
+
+namespace fxr::raster {
+namespace {
+
+// Random draws, each with its own state, mesh and shader (random states with stencil, alpha
+// test, discard and shader depth, or SrcAlpha/InvSrcAlpha blending with depth test), some
+// with a shader that reads no input, some into a second, smaller target with its own depth
+// buffer. `multi`: all in one Pipeline::draw over the span; else one draw at a time.
+std::pair<Image, Image> render_multi(uint32_t seed, const PipelineConfig& cfg, bool multi,
+                                     int draws, int tris_per_draw, bool random_states) {
+  std::mt19937 rng(seed);
+  Scene s(130, 98, ColorFormat::A8R8G8B8, seed % 2 ? DepthFormat::D32F : DepthFormat::D24S8);
+  float clear[4] = {0.2f, 0.4f, 0.6f, 0.8f};
+  s.rt.clear(clear);
+  s.ds.clear(0.7f, 0x5a);
+  s.vp = Viewport{3, 2, 120, 90, 0.1f, 0.9f};
+  RenderTarget rt2(70, 40, ColorFormat::A8R8G8B8);
+  DepthStencil ds2(70, 40, DepthFormat::D24S8);
+  rt2.clear(clear);
+  ds2.clear(0.5f, 0);
+  std::vector<std::unique_ptr<RasterState>> states;
+  std::vector<std::unique_ptr<Mesh>> meshes;
+  std::vector<std::unique_ptr<PixelShader>> shaders;
+  std::vector<DrawCall> calls;
+  for (int d = 0; d < draws; ++d) {
+    if (random_states) {
+      random_state(rng, &s.state);
+    } else {
+      s.state = RasterState{};
+      s.state.alpha_blend_enable = true;
+      s.state.src_blend = Blend::SrcAlpha;
+      s.state.dest_blend = Blend::InvSrcAlpha;
+      s.state.cull_mode = Cull::None;
+      s.state.z_write_enable = d % 3 == 0;  // mostly depth test without writes (blend.fx)
+    }
+    states.push_back(std::make_unique<RasterState>(s.state));
+    meshes.push_back(std::make_unique<Mesh>(random_mesh(rng, tris_per_draw, 0.3f)));
+    const uint32_t kind = rng() % 6;
+    if (kind == 0) {
+      shaders.push_back(
+          std::make_unique<PixelShader>(testing::constant_shader(0.9f, 0.1f, 0.5f, 0.4f)));
+    } else {
+      shaders.push_back(std::make_unique<PixelShader>(
+          scene_shader(random_states && rng() % 3 == 0, random_states && rng() % 5 == 0)));
+    }
+    DrawCall call = s.call(*meshes.back(), *shaders.back());
+    call.state = states.back().get();
+    if (rng() % 4 == 0) {  // the other target
+      call.target = &rt2;
+      call.depth_stencil = &ds2;
+      call.viewport = Viewport{0, 0, 70, 40, 0.0f, 1.0f};
+    }
+    calls.push_back(call);
+  }
+  Pipeline p(cfg);
+  if (multi) {
+    p.draw(std::span<const DrawCall>(calls));
+  } else {
+    for (const DrawCall& c : calls) p.draw(c);
+  }
+  return {Image{s.rt.unorm8, s.rt.floats, s.ds.depth, s.ds.stencil},
+          Image{rt2.unorm8, rt2.floats, ds2.depth, ds2.stencil}};
+}
+
+TEST(PipelineMultiDraw, SameAsDrawingOneByOne) {
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const bool random_states = seed % 2 == 0;
+    const auto one = render_multi(seed, testing::config(1, 64), false, 12, 40, random_states);
+    for (unsigned threads : {1u, 2u, 3u}) {
+      for (int tile : {8, 16, 64}) {
+        const auto multi =
+            render_multi(seed, testing::config(threads, tile), true, 12, 40, random_states);
+        EXPECT_TRUE(multi.first == one.first)
+            << "seed " << seed << " threads " << threads << " tile " << tile;
+        EXPECT_TRUE(multi.second == one.second)
+            << "seed " << seed << " threads " << threads << " tile " << tile;
+      }
+    }
+  }
+}
+
+// More draws than one tile pass holds (the pipeline runs several passes).
+TEST(PipelineMultiDraw, ManyDrawsSameAsOneByOne) {
+  const auto one = render_multi(11, testing::config(1, 64), false, 600, 2, false);
+  const auto multi = render_multi(11, testing::config(2, 16), true, 600, 2, false);
+  EXPECT_TRUE(multi.first == one.first);
+  EXPECT_TRUE(multi.second == one.second);
+  // Something was drawn into both targets (the comparison is not between two cleared images).
+  const auto none = render_multi(11, testing::config(1, 64), false, 0, 2, false);
+  EXPECT_FALSE(none.first == one.first);
+  EXPECT_FALSE(none.second == one.second);
 }
 
 }  // namespace

@@ -216,6 +216,13 @@ struct RenderOptions {
   float clear_depth = 1.0f;
 };
 
+// One mesh of Renderer::draw over items.
+struct DrawItem {
+  const Mesh* mesh = nullptr;  // must stay alive during the draw
+  Matrix world = identity();
+  std::vector<std::pair<std::string, std::vector<float>>> parameters;  // name -> values
+};
+
 struct DrawTimings {
   double compile_ms = 0, vertex_ms = 0, raster_ms = 0;
   uint64_t triangles = 0, quads_shaded = 0;
@@ -239,6 +246,16 @@ class Renderer {
   // them (Draw=Geometry and ScriptExternal draw every mesh), which one draw per mesh cannot.
   Status draw(Effect& effect, const std::string& technique, const std::vector<Mesh>& meshes, const Camera& camera,
               DrawTimings* timings = nullptr);
+  // The same for items that each carry their own transform and parameter values (a layer
+  // colour, a material): item after item, every pass of each, the item's values set for its
+  // passes only (as Effect::set takes them: scalars in row-major order) and the effect's own
+  // values restored after it. The result is the same as one draw per item with Effect::set
+  // between them, but drawing them in one call lets the rasterizer keep each tile of the
+  // targets in cache across all of the items (much faster for many layers over the same
+  // pixels). E6010 for an unknown parameter and E6011 for a wrong number of values, before
+  // anything is drawn.
+  Status draw(Effect& effect, const std::string& technique, const std::vector<DrawItem>& items,
+              const Camera& camera, DrawTimings* timings = nullptr);
   int width() const;
   int height() const;
   // Pixels, row 0 at the top: RGBA 8-bit (A8R8G8B8 targets) or float (float targets).

@@ -433,6 +433,27 @@ Status Renderer::draw(Effect& effect, const std::string& technique, const std::v
   return draw_items(*impl_, effect, technique, items, camera, timings);
 }
 
+Status Renderer::draw(Effect& effect, const std::string& technique,
+                      const std::vector<DrawItem>& items, const Camera& camera,
+                      DrawTimings* timings) {
+  std::vector<host::DrawItem> host_items;
+  for (const DrawItem& item : items) {
+    if (!item.mesh) return error_status("E6004", "a draw item has no mesh");
+    for (const auto& [name, value] : item.parameters) {  // as Effect::set checks them
+      const fx::Parameter* p = effect.impl()->fx->find_parameter(name);
+      if (!p) return error_status("E6010", "no parameter named '" + name + "'");
+      const int need = p->type.total_components();
+      if (need == 0 || int(value.size()) != need)
+        return error_status("E6011", "parameter '" + name + "' of type " + p->type.str() +
+                                         " needs " + std::to_string(need) + " value(s), " +
+                                         std::to_string(value.size()) + " given");
+    }
+    host_items.push_back(
+        host::DrawItem{&item.mesh->impl()->mesh, to_mat(item.world), item.parameters});
+  }
+  return draw_items(*impl_, effect, technique, host_items, camera, timings);
+}
+
 std::vector<uint8_t> Renderer::rgba8() const {
   const raster::RenderTarget& rt = impl_->renderer->target();
   if (rt.format == raster::ColorFormat::A8R8G8B8) return rt.unorm8;

@@ -149,6 +149,14 @@ int run_bench(const BenchOptions& o) {
   } else {
     draws.push_back({identity(), {}});
   }
+  // Every layer in one draw call, as a renderer submits a frame (the peers' drivers also see
+  // the whole frame before rasterizing it); a layer's colour is its item's parameter.
+  std::vector<DrawItem> items;
+  for (const Draw& d : draws) {
+    DrawItem item{&mesh, d.world, {}};
+    if (!d.layer_colour.empty()) item.parameters.emplace_back("LayerColor", d.layer_colour);
+    items.push_back(std::move(item));
+  }
   Camera cam = Camera::default_for(w, h);
   std::vector<double> times;
   DrawTimings last;
@@ -156,13 +164,10 @@ int run_bench(const BenchOptions& o) {
     auto t0 = std::chrono::steady_clock::now();
     renderer->clear();
     DrawTimings dt;
-    for (const Draw& d : draws) {
-      if (!d.layer_colour.empty()) effect->set("LayerColor", d.layer_colour);
-      Status st = renderer->draw(effect.value(), "", mesh, d.world, cam, &dt);
-      if (!st) {
-        print(st);
-        return 1;
-      }
+    Status st = renderer->draw(effect.value(), "", items, cam, &dt);
+    if (!st) {
+      print(st);
+      return 1;
     }
     double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

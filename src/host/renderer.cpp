@@ -90,19 +90,21 @@ std::string component_name(const std::string& semantic, int component) {
 
 }  // namespace
 
-const fx::LoweredShader* Renderer::compile(const fx::Effect& effect, const fx::CompileExpr* target,
-                                           const std::vector<std::string>& keep, fx::Diagnostics& diags) {
+std::shared_ptr<const fx::LoweredShader> Renderer::compile(const fx::Effect& effect,
+                                                           const fx::CompileExpr* target,
+                                                           const std::vector<std::string>& keep,
+                                                           fx::Diagnostics& diags) {
   uint64_t h = hash_parameters(effect);
   for (const std::string& s : keep)
     for (char c : s) h = (h ^ uint8_t(c)) * 1099511628211ull;
   auto key = std::make_tuple(effect.serial(), static_cast<const void*>(target), h);
-  if (auto it = cache_.find(key); it != cache_.end()) return it->second.get();
-  auto out = std::make_unique<fx::LoweredShader>();
+  if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+  auto out = std::make_shared<fx::LoweredShader>();
   if (!effect.compile_shader(target, keep, false, out.get(), diags)) return nullptr;
   if (settings_.precision == Precision::Fast) interp::approximate_transcendentals(&out->program);
   // Bounded cache: specialisations of animated parameters would otherwise accumulate.
   if (cache_.size() > 256) cache_.clear();
-  return (cache_[key] = std::move(out)).get();
+  return cache_[key] = std::move(out);
 }
 
 void Renderer::apply_pass_states(const fx::PassModel& pass, raster::RasterState* rs) {
@@ -201,6 +203,10 @@ void Renderer::restore_item(const SavedValues& saved) {
 bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, const std::vector<DrawItem>& items,
                     const Camera& camera, fx::Diagnostics& diags, FrameStats* stats) {
   if (technique_is_scripted(technique)) return draw_scripted(effect, technique, items, camera, diags, stats);
+  // The items' passes are queued and rasterized together at the end (QueuedDraw); the
+  // double-precision reference and traced draws draw one by one.
+  defer_ = settings_.precision != Precision::DoubleReference && !trace_;
+  bool all_ok = true;
   for (size_t item_index = 0; item_index < items.size(); ++item_index) {
     const DrawItem& item = items[item_index];
     SavedValues saved = bind_item(effect, item, camera);
@@ -220,9 +226,29 @@ bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, con
       }
     }
     restore_item(saved);
-    if (!ok) return false;
+    if (!ok) {
+      all_ok = false;  // the items before it are drawn, as when drawing one by one
+      break;
+    }
   }
-  return true;
+  draw_queued(stats);
+  defer_ = false;
+  return all_ok;
+}
+
+void Renderer::draw_queued(FrameStats* stats) {
+  if (queued_.empty()) return;
+  std::vector<raster::DrawCall> calls;
+  calls.reserve(queued_.size());
+  for (const std::unique_ptr<QueuedDraw>& q : queued_) calls.push_back(q->call);
+  auto t0 = std::chrono::steady_clock::now();
+  const raster::DrawStats ds = pipeline_.draw(std::span<const raster::DrawCall>(calls));
+  if (stats) {
+    stats->raster_ms += ms_since(t0);
+    stats->raster += ds;
+  }
+  queued_.clear();
+  queued_floats_ = 0;
 }
 
 void Renderer::set_textures(const fx::Effect& effect, std::shared_ptr<const texture::EffectTextures> textures) {
@@ -307,6 +333,7 @@ bool Renderer::draw_fixed_function_pass(fx::Effect& effect, const fx::PassModel&
   d.depth_stencil = depth_target_ ? depth_target_ : &depth_;
   if (d.depth_stencil->width < d.target->width || d.depth_stencil->height < d.target->height) d.depth_stencil = nullptr;
   d.viewport = raster::Viewport{0, 0, d.target->width, d.target->height, 0.0f, 1.0f};
+  draw_queued(stats);  // fixed-function passes draw at once, after the queued draws
   auto t0 = std::chrono::steady_clock::now();
   raster::DrawStats ds;
   if (!draw_fixed_function(pipeline_, d, pass.loc, diags, &ds)) return false;
@@ -336,7 +363,9 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   }
   if (ffp_pixel && !check_fixed_function_state(ffp, pass.loc, diags)) return false;
   auto t0 = std::chrono::steady_clock::now();
-  const fx::LoweredShader* ps = ffp_pixel ? nullptr : compile(effect, pass.pixel_shader, {}, diags);
+  std::shared_ptr<const fx::LoweredShader> ps_ref =
+      ffp_pixel ? nullptr : compile(effect, pass.pixel_shader, {}, diags);
+  const fx::LoweredShader* ps = ps_ref.get();
   if (!ffp_pixel && !ps) return false;
   // The fog stage (raster/fog.h): none for shader model 3; pixel fog from w when an effect
   // state set a projection that is not affine (the host's camera is not a device transform
@@ -362,7 +391,9 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
       if (ffp.stages[i].texture) needed.push_back("TEXCOORD" + std::to_string(ffp.stages[i].texcoord_index & 7));
   }
   if (fog.source == raster::FogSource::Vertex) needed.push_back("FOG0");
-  const fx::LoweredShader* vs = compile(effect, pass.vertex_shader, needed, diags);
+  std::shared_ptr<const fx::LoweredShader> vs_ref =
+      compile(effect, pass.vertex_shader, needed, diags);
+  const fx::LoweredShader* vs = vs_ref.get();
   if (!vs) return false;
   last_vs_ = vs;
   last_ps_ = ps;
@@ -607,6 +638,27 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   dc.pixel_shader = &pshader;
   dc.target = color_target;
   dc.depth_stencil = depth_target;
+  if (defer_ && !trace_) {  // Renderer::draw rasterizes it with the other queued draws
+    auto q = std::make_unique<QueuedDraw>();
+    q->state = state;
+    q->vertices = std::move(sv);  // vectors move with their buffers: pointers into them stay valid
+    q->pixel_shader = std::move(pshader);
+    q->ps_samplers = std::move(ps_samplers);
+    q->ffp_samplers = std::move(ffp_owned);
+    q->vs = vs_ref;
+    q->ps = ps_ref;
+    q->call = dc;
+    q->call.state = &q->state;
+    q->call.vertices = &q->vertices;
+    q->call.pixel_shader = &q->pixel_shader;
+    queued_floats_ += q->vertices.position.size() + q->vertices.varyings.size();
+    queued_.push_back(std::move(q));
+    // Bounded memory: drawing the queue earlier gives the same result.
+    constexpr size_t kMaxQueuedDraws = 256, kMaxQueuedFloats = size_t{64} << 20;
+    if (queued_.size() >= kMaxQueuedDraws || queued_floats_ >= kMaxQueuedFloats) draw_queued(stats);
+    return true;
+  }
+  draw_queued(stats);  // the queued draws come first
   raster::DrawStats ds;
   if (settings_.precision == Precision::DoubleReference) {
     ReferenceDraw rd;

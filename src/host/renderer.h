@@ -123,12 +123,38 @@ class Renderer {
   raster::RenderTarget target_;
   raster::DepthStencil depth_;
   std::vector<std::unique_ptr<interp::Machine>> machines_;
-  // Compiled shaders by (effect serial, compile target, hash of the parameter values).
-  std::map<std::tuple<uint64_t, const void*, uint64_t>, std::unique_ptr<fx::LoweredShader>> cache_;
+  // Compiled shaders by (effect serial, compile target, hash of the parameter values);
+  // shared with the queued draws, which keep theirs alive when the cache is cleared.
+  std::map<std::tuple<uint64_t, const void*, uint64_t>, std::shared_ptr<const fx::LoweredShader>>
+      cache_;
   const fx::LoweredShader* last_vs_ = nullptr;
   const fx::LoweredShader* last_ps_ = nullptr;
-  const fx::LoweredShader* compile(const fx::Effect& effect, const fx::CompileExpr* target,
-                                   const std::vector<std::string>& keep, fx::Diagnostics& diags);
+  std::shared_ptr<const fx::LoweredShader> compile(const fx::Effect& effect,
+                                                   const fx::CompileExpr* target,
+                                                   const std::vector<std::string>& keep,
+                                                   fx::Diagnostics& diags);
+  // Draws whose vertex stage has run, waiting to be rasterized together in one pipeline call
+  // (raster::Pipeline::draw over a span: each tile then runs every draw while its part of the
+  // targets is in cache). Each owns what its DrawCall points to. Only the passes of a
+  // Renderer::draw of a technique without a script are queued (defer_), and the queue is
+  // drawn before that draw returns; everything that must see the targets up to date draws
+  // the queue first: fixed-function passes, traced passes, the double-precision reference.
+  // Scripted techniques (render-to-texture: a later pass samples what an earlier one drew,
+  // clears between passes) never queue.
+  struct QueuedDraw {
+    raster::RasterState state;
+    raster::ShadedVertices vertices;
+    raster::PixelShader pixel_shader;  // its closure points into the samplers below
+    texture::BoundSamplers ps_samplers;
+    std::vector<std::unique_ptr<texture::TextureSampler>> ffp_samplers;
+    std::shared_ptr<const fx::LoweredShader> vs, ps;  // the programs the closure runs
+    raster::DrawCall call;
+  };
+  std::vector<std::unique_ptr<QueuedDraw>> queued_;
+  size_t queued_floats_ = 0;  // shaded vertex floats held by queued_
+  bool defer_ = false;
+  // Rasterizes the queued draws in one pipeline call (nothing when none is queued).
+  void draw_queued(FrameStats* stats);
   struct EffectTexturesSlot {
     uint64_t effect = 0;  // the effect's serial: one destroyed and another built in its
                           // place is not taken for the old one

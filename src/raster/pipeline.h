@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "interp/isa.h"
@@ -131,6 +132,7 @@ struct DrawStats {
 };
 
 class ThreadPool;
+struct TileGrid;  // bin.h
 
 class Pipeline {
  public:
@@ -145,9 +147,25 @@ class Pipeline {
   void parallel_for(size_t n, const std::function<void(size_t task, unsigned worker)>& fn);
   // Draws; returns counts of what happened.
   DrawStats draw(const DrawCall& call);
+  // Draws `calls` in order, with the same results as drawing them one by one, but in as few
+  // tile passes as memory allows: every draw's triangles are binned first, then each tile
+  // runs draw 0's triangles, draw 1's, ... while its part of the targets stays in cache
+  // (many draws over the same pixels stream the targets once instead of once per draw).
+  // Each pixel is owned by one tile, so it still sees draws and primitives in submission
+  // order. A draw with a trace is drawn in a tile pass of its own (its events are bracketed
+  // by the host's begin_draw/end_draw). The caller must not submit together a draw that
+  // samples a texture another draw of `calls` renders to: the pipeline cannot see that.
+  // Returns the sums of the draws' counts.
+  DrawStats draw(std::span<const DrawCall> calls);
 
  private:
   struct DrawScratch;  // per-draw memory kept between draws (pipeline.cpp)
+  struct BinnedDraw;
+
+  // Front end and binning of one draw onto `grid` into the next pending slot.
+  void bin_draw(const DrawCall& call, const TileGrid& grid, DrawStats* stats);
+  // The tile pass over the pending draws (then none is pending).
+  DrawStats run_tiles(const TileGrid& grid);
 
   PipelineConfig config_;
   std::unique_ptr<ThreadPool> pool_;

@@ -8,9 +8,12 @@
 namespace fxr::raster {
 
 void TileScratch::prepare(const PixelShader& ps) {
-  const size_t n = ps.inputs.size();
+  prepare(ps.inputs.size(), ps.num_targets);
+}
+
+void TileScratch::prepare(size_t n, int num_targets) {
   inputs.assign(n * kBatchLanes, 0.0f);
-  color.assign(static_cast<size_t>(4 * std::max(ps.num_targets, 1)) * kBatchLanes, 0.0f);
+  color.assign(static_cast<size_t>(4 * std::max(num_targets, 1)) * kBatchLanes, 0.0f);
   depth.assign(kBatchLanes, 0.0f);
   a0.assign(n, 0.0f);
   d1.assign(n, 0.0f);
@@ -343,14 +346,15 @@ void prefetch_tile(const TileContext& ctx, const Rect& rect) {
 
 }  // namespace
 
-void rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScratch* scratch) {
+bool rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScratch* scratch,
+                    bool prefetch) {
   TileRasterizer r(ctx, worker, scratch);
   const Rect rect = ctx.grid.tile_rect(tile);
   bool any = false;
   for (size_t c = 0; c < ctx.num_chunks && !any; ++c)
     any = !ctx.chunks[c].tiles[static_cast<size_t>(tile)].empty();
-  if (!any) return;
-  prefetch_tile(ctx, rect);
+  if (!any) return false;
+  if (prefetch) prefetch_tile(ctx, rect);
   for (size_t c = 0; c < ctx.num_chunks; ++c) {
     const BinnedChunk& chunk = ctx.chunks[c];
     for (const TriangleSetup& t : chunk.tiles[static_cast<size_t>(tile)]) {
@@ -358,6 +362,7 @@ void rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScrat
     }
   }
   r.flush();
+  return true;
 }
 
 }  // namespace fxr::raster

@@ -49,8 +49,15 @@ struct alignas(64) TileScratch {
   DrawStats stats;
 
   void prepare(const PixelShader& ps);
+  // Sized for any pixel shader with at most `num_inputs` inputs and `num_targets` targets
+  // (several draws in one tile pass share the worker's scratch).
+  void prepare(size_t num_inputs, int num_targets);
 };
 
-void rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScratch* scratch);
+// The draw's triangles binned to `tile`; false when there are none. `prefetch`: start
+// loading the tile's part of the targets first (not needed when an earlier draw of the same
+// tile pass just touched the same targets).
+bool rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScratch* scratch,
+                    bool prefetch = true);
 
 }  // namespace fxr::raster
