@@ -3,6 +3,8 @@
 // positions, identical bytes required.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -36,8 +38,11 @@ struct Targets {
   DepthStencil ds;
 };
 
-TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
-  std::mt19937 rng(20261213);
+// Random states and batches on a width x height target. `full`: batches of kBatchQuads quads at
+// distinct positions inside the target, mostly with every lane live (the kernel's full-batch
+// build); otherwise 1..kBatchQuads quads at few positions, so that repeats are common.
+void check_random_batches(uint32_t seed, bool full, int width, int height, int iterations) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   auto colour = [&] {  // mostly [0,1], sometimes out of range or NaN
     int k = std::uniform_int_distribution<int>(0, 19)(rng);
@@ -47,16 +52,16 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
     if (k == 3) return static_cast<float>(std::uniform_int_distribution<int>(0, 255)(rng)) / 255.0f;
     return unit(rng);
   };
-  constexpr int kW = 10, kH = 9;  // odd height: the last quad row has one line
   int batched_states = 0;
-  for (int iter = 0; iter < 4000; ++iter) {
+  for (int iter = 0; iter < iterations; ++iter) {
     const DepthFormat format = iter % 2 ? DepthFormat::D32F : DepthFormat::D24S8;
-    Targets a{RenderTarget(kW, kH, ColorFormat::A8R8G8B8), DepthStencil(kW, kH, format)};
+    Targets a{RenderTarget(width, height, ColorFormat::A8R8G8B8),
+              DepthStencil(width, height, format)};
     for (auto& byte : a.rt.unorm8) byte = static_cast<uint8_t>(rng());
-    for (int y = 0; y < kH; ++y) {
-      for (int x = 0; x < kW; ++x) {
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
         float z = unit(rng);
-        a.ds.depth[static_cast<size_t>(y * kW + x)] =
+        a.ds.depth[static_cast<size_t>(y * width + x)] =
             format == DepthFormat::D32F ? std::bit_cast<uint32_t>(z) : quantize_depth(z, format);
       }
     }
@@ -81,14 +86,24 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
     p.batched = true;
 
     MergeBatch batch;
-    batch.num_quads = std::uniform_int_distribution<int>(1, kBatchQuads)(rng);
+    batch.num_quads = full ? kBatchQuads : std::uniform_int_distribution<int>(1, kBatchQuads)(rng);
     int xs[kBatchQuads], ys[kBatchQuads];
     bool front[kBatchQuads];
     alignas(64) float color[4 * kBatchLanes];
     alignas(64) float z[kBatchLanes];
+    std::vector<int> positions;  // full: distinct quad positions inside the target
+    if (full) {
+      for (int p = 0; p < (width / 2) * (height / 2); ++p) positions.push_back(p);
+      std::shuffle(positions.begin(), positions.end(), rng);
+    }
     for (int q = 0; q < batch.num_quads; ++q) {  // few positions: repeats are common
-      xs[q] = 2 * static_cast<int>(rng() % (kW / 2));
-      ys[q] = 2 * static_cast<int>(rng() % ((kH + 1) / 2));
+      if (full) {
+        xs[q] = 2 * (positions[static_cast<size_t>(q)] % (width / 2));
+        ys[q] = 2 * (positions[static_cast<size_t>(q)] / (width / 2));
+      } else {
+        xs[q] = 2 * static_cast<int>(rng() % (width / 2));
+        ys[q] = 2 * static_cast<int>(rng() % ((height + 1) / 2));
+      }
       front[q] = rng() % 2 == 0;
     }
     for (float& c : color) c = colour();
@@ -96,8 +111,9 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
     uint64_t live = 0;
     for (int q = 0; q < batch.num_quads; ++q) {
       for (int i = 0; i < 4; ++i) {
-        bool inside = ys[q] + (i >> 1) < kH;
-        if (inside && rng() % 5 != 0) live |= uint64_t{1} << (4 * q + i);
+        bool inside = ys[q] + (i >> 1) < height;
+        if (inside && (full ? rng() % 400 != 0 : rng() % 5 != 0))
+          live |= uint64_t{1} << (4 * q + i);
       }
     }
     batch.x = xs, batch.y = ys, batch.front = front, batch.live = live;
@@ -121,7 +137,24 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
       ++batched_states;
     }
   }
-  EXPECT_GE(batched_states, 4000);
+  EXPECT_GE(batched_states, iterations);
+}
+
+TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
+  check_random_batches(20261213, false, 10, 9, 4000);  // odd height: the last row has one line
+}
+
+TEST(OutputMergerBatched, FullBatchesEqualMergePixel) {
+  check_random_batches(20261221, true, 16, 12, 3000);
+  check_random_batches(7, true, 10, 8, 1000);  // every quad position of the target used
+}
+
+TEST(OutputMergerBatched, Unorm8ToFloatWithoutDivisionIsExact) {
+  for (uint32_t v = 0; v < 256; ++v) {
+    EXPECT_EQ(std::bit_cast<uint32_t>(unorm8_to_float_mul(v)),
+              std::bit_cast<uint32_t>(unorm8_to_float(static_cast<uint8_t>(v))))
+        << v;
+  }
 }
 
 TEST(OutputMergerBatched, PlanChoosesTheBatchedPathOnlyWithoutStencilOnUnorm8) {

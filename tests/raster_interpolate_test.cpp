@@ -66,6 +66,7 @@ TEST(RasterInterpolate, KernelsEqualScalarTwinBitForBit) {
     run.quad_y = qy;
     run.first = static_cast<int>(rng() % kBatchQuads);
     run.end = run.first + 1 + static_cast<int>(rng() % (kBatchQuads - run.first));
+    if (rng() % 4 == 0) run.first = 0, run.end = kBatchQuads;  // the kernels' full-batch build
     run.inputs = inputs.data();
     run.num_inputs = n;
     run.a0 = a0.data();
@@ -151,6 +152,7 @@ TEST(RasterInterpolate, DepthKernelsEqualScalarTwinsBitForBit) {
     run.quad_y = qy;
     run.first = static_cast<int>(rng() % kBatchQuads);
     run.end = run.first + 1 + static_cast<int>(rng() % (kBatchQuads - run.first));
+    if (rng() % 4 == 0) run.first = 0, run.end = kBatchQuads;  // the kernels' full-batch build
     float want_z[kBatchLanes] = {}, got_z[kBatchLanes] = {};
     uint32_t want_zq[kBatchLanes] = {}, got_zq[kBatchLanes] = {};
     quad_depths_scalar(om, run, want_z, want_zq);

@@ -62,9 +62,14 @@ uint64_t alpha_test_bits(Cmp func, const float* a, float ref, int n) {
   return ~uint64_t{0};
 }
 
+// The lane loops below take [lo, hi) as arguments but are inlined into blend_run's two
+// builds, one of which has constant bounds (a full batch): the loops then have a constant trip
+// count and no remainder handling.
+#define FXR_INLINE [[gnu::always_inline]] inline
+
 // factor[l] for channel c (3 = alpha) of blend factor b, as merge_pixel's blend_factor.
-void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s, const Plane* d, int lo,
-                  int hi, float* out) {
+FXR_INLINE void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s,
+                             const Plane* d, int lo, int hi, float* out) {
   switch (b) {
     case Blend::Zero:
       for (int l = lo; l < hi; ++l) out[l] = 0.0f;
@@ -120,8 +125,8 @@ void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s, con
 }
 
 // out = s OP d with factors fs, fd, as merge_pixel's blend_op.
-void blend_plane(BlendOp op, const float* s, const float* fs, const float* d, const float* fd,
-                 int lo, int hi, float* out) {
+FXR_INLINE void blend_plane(BlendOp op, const float* s, const float* fs, const float* d,
+                            const float* fd, int lo, int hi, float* out) {
   switch (op) {
     case BlendOp::Add:
       for (int l = lo; l < hi; ++l) out[l] = s[l] * fs[l] + d[l] * fd[l];
@@ -210,18 +215,28 @@ struct BlendScratch {
   alignas(64) uint32_t packed[kBatchLanes];
 };
 
-// Blends and stores the live lanes of quads [q0, q1), whose positions are distinct.
-uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
-                   BlendScratch& w) {
+// Blends and stores the live lanes of quads [q0, q1), whose positions are distinct. kFull: the
+// whole batch (q0 = 0, q1 = kBatchQuads), every lane live and every quad inside the target,
+// the common case of a large triangle; the bounds are then constants and the quads are read
+// and written as two rows of two pixels without looking at the mask.
+template <bool kFull>
+FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live,
+                                   int q0, int q1, BlendScratch& w) {
+  if constexpr (kFull) q0 = 0, q1 = kBatchQuads;
   RenderTarget& rt = *p.target;
   const int lo = 4 * q0, hi = 4 * q1;
   const bool reads_dest = p.blend || p.write_mask != 0xf;
   if (reads_dest) {
-    for (int q = q0; q < q1; ++q) load_quad(rt, b, q, live, &w.dest[4 * q]);
-    for (int c = 0; c < 4; ++c) {
-      for (int l = lo; l < hi; ++l) {
-        w.d[c][l] = unorm8_to_float(static_cast<uint8_t>(w.dest[l] >> (8 * c)));
+    for (int q = q0; q < q1; ++q) {
+      if constexpr (kFull) {
+        std::memcpy(&w.dest[4 * q], lane_pixel(rt, b, q, 0), 8);
+        std::memcpy(&w.dest[4 * q + 2], lane_pixel(rt, b, q, 2), 8);
+      } else {
+        load_quad(rt, b, q, live, &w.dest[4 * q]);
       }
+    }
+    for (int c = 0; c < 4; ++c) {
+      for (int l = lo; l < hi; ++l) w.d[c][l] = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
     }
     if (p.srgb_write) {  // RGB decoded with the exact curve (a table), alpha as it is
       for (int c = 0; c < 3; ++c) {
@@ -257,10 +272,29 @@ uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live
   if (keep != 0) {  // masked channels keep the destination's bytes
     for (int l = lo; l < hi; ++l) w.packed[l] = (w.dest[l] & keep) | (w.packed[l] & ~keep);
   }
-  uint64_t written = 0;
-  for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
-  return written;
+  if constexpr (kFull) {
+    for (int q = 0; q < kBatchQuads; ++q) {
+      std::memcpy(lane_pixel(rt, b, q, 0), &w.packed[4 * q], 8);
+      std::memcpy(lane_pixel(rt, b, q, 2), &w.packed[4 * q + 2], 8);
+    }
+    return kBatchLanes;
+  } else {
+    uint64_t written = 0;
+    for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
+    return written;
+  }
 }
+
+uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
+                   BlendScratch& w) {
+  return blend_run_impl<false>(p, b, live, q0, q1, w);
+}
+
+uint64_t blend_full_batch(const OutputMergerPlan& p, const MergeBatch& b, BlendScratch& w) {
+  return blend_run_impl<true>(p, b, ~uint64_t{0}, 0, kBatchQuads, w);
+}
+
+#undef FXR_INLINE
 
 }  // namespace
 
@@ -269,7 +303,8 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   const int n = 4 * b.num_quads;
   for (int c = 0; c < 4; ++c) {
     const float* src = b.color + static_cast<size_t>(c) * kBatchLanes;
-    for (int l = 0; l < n; ++l) {  // merge_pixel's saturate
+    // Every lane (a constant trip count; the planes hold kBatchLanes, lanes past n are unused).
+    for (int l = 0; l < kBatchLanes; ++l) {  // merge_pixel's saturate
       float v = src[l] > 0.0f ? src[l] : 0.0f;
       w.s[c][l] = v < 1.0f ? v : 1.0f;
     }
@@ -284,6 +319,20 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
     }
   }
 
+  if (live == ~uint64_t{0} && b.num_quads == kBatchQuads) {  // every lane of 16 quads
+    bool distinct_inside = true;
+    uint64_t seen = 0;  // as below: positions modulo 16 x 16 pixels, then the exact check
+    for (int q = 0; q < kBatchQuads && distinct_inside; ++q) {
+      const uint64_t bit = uint64_t{1} << ((b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3);
+      distinct_inside = quad_inside(*p.target, b, q);
+      if (seen & bit) {
+        for (int k = 0; k < q && distinct_inside; ++k)
+          distinct_inside = b.x[k] != b.x[q] || b.y[k] != b.y[q];
+      }
+      seen |= bit;
+    }
+    if (distinct_inside) return blend_full_batch(p, b, w);
+  }
   uint64_t written = 0;
   int start = 0;
   uint64_t seen = 0;  // quads of the run by position modulo 16 x 16 pixels: a cheap filter

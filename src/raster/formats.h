@@ -22,6 +22,16 @@ inline uint8_t float_to_unorm8(float x) {
 
 inline float unorm8_to_float(uint8_t v) { return static_cast<float>(v) / 255.0f; }
 
+// unorm8_to_float without the division, for lane loops (a division per lane and channel was a
+// fifth of the blend's time): v / 255 is 0.vvvv... in binary (v's eight bits repeated), so
+// with n = v * 65793 (v's bits three times, exact in float) the sum (n + n 2^-24) 2^-24 rounds
+// to the same float for every v (tests/raster_blend_batch_test.cpp checks all 256; no value is
+// subnormal, so FTZ does not matter).
+inline float unorm8_to_float_mul(uint32_t v) {
+  const float n = static_cast<float>(v) * 65793.0f;
+  return (n + n * 0x1p-24f) * 0x1p-24f;
+}
+
 // Rounds a float to the nearest half-precision value (ties to even) and returns it as float.
 // Overflow gives infinity; NaN stays NaN; half subnormals are kept (the worker threads run
 // with FTZ, but 2^-24.. 2^-14 are normal floats, so nothing is lost there).

@@ -16,9 +16,14 @@ namespace fxr::raster::FXR_ISA {
 
 namespace {
 
+// Each kernel below is built twice from one body: for any run of quads [first, end), and for
+// the whole batch (0, kBatchQuads), the common case of a triangle covering an 8x8 block, where
+// every lane loop has a constant trip count (no remainder loops, no bound checks).
+#define FXR_INLINE [[gnu::always_inline]] inline
+
 // Pixel coordinates of the lanes of quads [first, end).
-void lane_pixels(const QuadRun& run, int32_t* px, int32_t* py) {
-  for (int q = run.first; q < run.end; ++q) {
+FXR_INLINE void lane_pixels(const QuadRun& run, int first, int end, int32_t* px, int32_t* py) {
+  for (int q = first; q < end; ++q) {
     const int qx = run.quad_x[q], qy = run.quad_y[q];
     px[4 * q] = qx, px[4 * q + 1] = qx + 1, px[4 * q + 2] = qx, px[4 * q + 3] = qx + 1;
     py[4 * q] = qy, py[4 * q + 1] = qy, py[4 * q + 2] = qy + 1, py[4 * q + 3] = qy + 1;
@@ -29,8 +34,8 @@ void lane_pixels(const QuadRun& run, int32_t* px, int32_t* py) {
 // The compares go to bytes (that loop vectorizes; accumulating bits directly does not), then
 // eight bytes of 0/1 become eight bits with one multiply.
 template <typename Pred>
-uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int hi, bool d32f,
-                         Pred pass) {
+FXR_INLINE uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int hi,
+                                    bool d32f, Pred pass) {
   alignas(64) uint8_t ok[kBatchLanes] = {};
   if (d32f) {
     for (int l = lo; l < hi; ++l)
@@ -47,13 +52,14 @@ uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int
   return bits;
 }
 
-}  // namespace
-
-void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq) {
+template <bool kFull>
+FXR_INLINE void quad_depths_impl(const OutputMergerPlan& om, const QuadRun& run, float* z,
+                                 uint32_t* zq) {
   const TriangleSetup& t = *run.triangle;
-  const int lo = 4 * run.first, hi = 4 * run.end;
+  const int first = kFull ? 0 : run.first, end = kFull ? kBatchQuads : run.end;
+  const int lo = 4 * first, hi = 4 * end;
   alignas(64) int32_t px[kBatchLanes], py[kBatchLanes];
-  lane_pixels(run, px, py);
+  lane_pixels(run, first, end, px, py);
   const int32_t x0 = t.x0, y0 = t.y0;
   const float l1x = t.l1x, l1y = t.l1y, l2x = t.l2x, l2y = t.l2y;
   const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2, offset = t.depth_offset;
@@ -83,8 +89,11 @@ void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint3
   }
 }
 
-void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y, int first,
-                      int end, const uint32_t* zq, uint64_t* live) {
+template <bool kFull>
+FXR_INLINE void early_depth_test_impl(const OutputMergerPlan& om, const int* quad_x,
+                                      const int* quad_y, int first, int end, const uint32_t* zq,
+                                      uint64_t* live) {
+  if constexpr (kFull) first = 0, end = kBatchQuads;
   const DepthStencil& ds = *om.depth_stencil;
   alignas(64) uint32_t stored[kBatchLanes];
   for (int q = first; q < end; ++q) {  // the buffer's values of the live lanes (others 0)
@@ -133,12 +142,14 @@ void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* 
   *live &= pass | ~run_bits;
 }
 
-void interpolate_quads(const QuadRun& run) {
+template <bool kFull>
+FXR_INLINE void interpolate_quads_impl(const QuadRun& run) {
   const TriangleSetup& t = *run.triangle;
-  const int lo = 4 * run.first, hi = 4 * run.end;
+  const int first = kFull ? 0 : run.first, end = kFull ? kBatchQuads : run.end;
+  const int lo = 4 * first, hi = 4 * end;
   alignas(64) int32_t px[kBatchLanes], py[kBatchLanes];
   alignas(64) float dx[kBatchLanes], dy[kBatchLanes], b1[kBatchLanes], b2[kBatchLanes];
-  lane_pixels(run, px, py);
+  lane_pixels(run, first, end, px, py);
   for (size_t i = 0; i < run.num_inputs; ++i) {
     float* out = run.out + i * kBatchLanes;
     switch (run.inputs[i].source) {
@@ -177,6 +188,35 @@ void interpolate_quads(const QuadRun& run) {
     float* out = run.out + i * kBatchLanes;
     const float a = run.a0[i], d1 = run.d1[i], d2 = run.d2[i];
     for (int l = lo; l < hi; ++l) out[l] = (a + b1[l] * d1) + b2[l] * d2;
+  }
+}
+
+}  // namespace
+
+#undef FXR_INLINE
+
+void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq) {
+  if (run.first == 0 && run.end == kBatchQuads) {
+    quad_depths_impl<true>(om, run, z, zq);
+  } else {
+    quad_depths_impl<false>(om, run, z, zq);
+  }
+}
+
+void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y, int first,
+                      int end, const uint32_t* zq, uint64_t* live) {
+  if (first == 0 && end == kBatchQuads) {
+    early_depth_test_impl<true>(om, quad_x, quad_y, first, end, zq, live);
+  } else {
+    early_depth_test_impl<false>(om, quad_x, quad_y, first, end, zq, live);
+  }
+}
+
+void interpolate_quads(const QuadRun& run) {
+  if (run.first == 0 && run.end == kBatchQuads) {
+    interpolate_quads_impl<true>(run);
+  } else {
+    interpolate_quads_impl<false>(run);
   }
 }
 
