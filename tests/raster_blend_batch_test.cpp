@@ -76,6 +76,14 @@ void check_random_batches(uint32_t seed, bool full, int width, int height, int i
     for (float& f : p.blend_factor) f = static_cast<float>(rng() % 256) / 255.0f;
     p.srgb_write = rng() % 4 == 0;
     p.write_mask = rng() % 3 == 0 ? static_cast<uint32_t>(rng() % 16) : 0xfu;
+    if (rng() % 4 == 0) {  // "over" on every channel, which the kernel evaluates in one loop
+      p.blend = true;
+      p.src = p.src_alpha = Blend::SrcAlpha;
+      p.dest = p.dest_alpha = Blend::InvSrcAlpha;
+      p.op = p.op_alpha = BlendOp::Add;
+      p.srgb_write = rng() % 4 == 0;
+      p.write_mask = rng() % 4 == 0 ? static_cast<uint32_t>(rng() % 16) : 0xfu;
+    }
     p.alpha_test = rng() % 3 == 0;
     p.alpha_func = pick(rng, kCmps);
     p.alpha_ref = static_cast<float>(rng() % 256) / 255.0f;

@@ -215,6 +215,33 @@ struct BlendScratch {
   alignas(64) uint32_t packed[kBatchLanes];
 };
 
+// SrcAlpha, InvSrcAlpha, Add on every channel, all written, no sRGB: "over", the most common
+// blend, which blend_run_impl evaluates in one loop per lane instead of planes of factors
+// (the same expressions as merge_pixel: s fs + d fd with fs = s.a, fd = 1 - s.a).
+bool over_blend(const OutputMergerPlan& p) {
+  return p.blend && p.src == Blend::SrcAlpha && p.dest == Blend::InvSrcAlpha &&
+         p.op == BlendOp::Add && p.src_alpha == Blend::SrcAlpha &&
+         p.dest_alpha == Blend::InvSrcAlpha && p.op_alpha == BlendOp::Add && !p.srgb_write &&
+         p.write_mask == 0xf;
+}
+
+// Stores w.packed for the live lanes of quads [q0, q1); returns how many (blend_run_impl).
+template <bool kFull, typename QuadRow>
+FXR_INLINE uint64_t store_run(RenderTarget& rt, const MergeBatch& b, uint64_t live, int q0, int q1,
+                              const BlendScratch& w, const QuadRow& quad_row) {
+  if constexpr (kFull) {
+    for (int q = 0; q < kBatchQuads; ++q) {
+      std::memcpy(quad_row(q, 0), &w.packed[4 * q], 8);
+      std::memcpy(quad_row(q, 1), &w.packed[4 * q + 2], 8);
+    }
+    return kBatchLanes;
+  } else {
+    uint64_t written = 0;
+    for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
+    return written;
+  }
+}
+
 // Blends and stores the live lanes of quads [q0, q1), whose positions are distinct. kFull: the
 // whole batch (q0 = 0, q1 = kBatchQuads), every lane live and every quad inside the target,
 // the common case of a large triangle; the bounds are then constants and the quads are read
@@ -226,14 +253,35 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
   RenderTarget& rt = *p.target;
   const int lo = 4 * q0, hi = 4 * q1;
   const bool reads_dest = p.blend || p.write_mask != 0xf;
+  // The full build addresses pixels through locals: the stores go through bytes, which may
+  // alias anything, so fields read through pointers would be read again after every store.
+  uint8_t* const pixels = rt.unorm8.data();
+  const size_t row = static_cast<size_t>(rt.width) * 4;
+  const int* const xs = b.x;
+  const int* const ys = b.y;
+  auto quad_row = [&](int q, int r) {
+    return pixels + static_cast<size_t>(ys[q] + r) * row + static_cast<size_t>(xs[q]) * 4;
+  };
   if (reads_dest) {
     for (int q = q0; q < q1; ++q) {
       if constexpr (kFull) {
-        std::memcpy(&w.dest[4 * q], lane_pixel(rt, b, q, 0), 8);
-        std::memcpy(&w.dest[4 * q + 2], lane_pixel(rt, b, q, 2), 8);
+        std::memcpy(&w.dest[4 * q], quad_row(q, 0), 8);
+        std::memcpy(&w.dest[4 * q + 2], quad_row(q, 1), 8);
       } else {
         load_quad(rt, b, q, live, &w.dest[4 * q]);
       }
+    }
+    if (over_blend(p)) {  // the whole blend in one loop, in registers (see over_blend)
+      for (int l = lo; l < hi; ++l) {
+        const float a = w.s[3][l], inv = 1.0f - a;  // factors SrcAlpha, InvSrcAlpha
+        uint32_t px = 0;
+        for (int c = 0; c < 4; ++c) {
+          const float d = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
+          px |= unorm8_bits(w.s[c][l] * a + d * inv) << (8 * c);  // blend_op Add
+        }
+        w.packed[l] = px;
+      }
+      return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
     }
     for (int c = 0; c < 4; ++c) {
       for (int l = lo; l < hi; ++l) w.d[c][l] = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
@@ -272,17 +320,7 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
   if (keep != 0) {  // masked channels keep the destination's bytes
     for (int l = lo; l < hi; ++l) w.packed[l] = (w.dest[l] & keep) | (w.packed[l] & ~keep);
   }
-  if constexpr (kFull) {
-    for (int q = 0; q < kBatchQuads; ++q) {
-      std::memcpy(lane_pixel(rt, b, q, 0), &w.packed[4 * q], 8);
-      std::memcpy(lane_pixel(rt, b, q, 2), &w.packed[4 * q + 2], 8);
-    }
-    return kBatchLanes;
-  } else {
-    uint64_t written = 0;
-    for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
-    return written;
-  }
+  return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
 }
 
 uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
