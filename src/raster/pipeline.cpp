@@ -16,10 +16,10 @@ namespace {
 constexpr uint32_t kMinChunkTriangles = 4096;
 constexpr uint32_t kStagingTriangles = 256;
 constexpr uint32_t kMinVertexTask = 16384;
-// Bounds on what a multi-draw call keeps binned before running a tile pass: binned setup
-// copies (about 200 bytes each, so some 400 MB) and draws. Running the pass earlier never
-// changes results (each pass finishes its draws on every pixel before the next pass starts);
-// a single draw is never split.
+// Bounds on what a multi-draw call keeps binned before running a tile pass: entries in the
+// tiles' lists (with setup copies of about 200 bytes each, some 400 MB) and draws. Running the pass
+// earlier never changes results (each pass finishes its draws on every pixel before the next pass
+// starts); a single draw is never split.
 constexpr size_t kMaxPendingBinned = size_t{1} << 21;
 constexpr size_t kMaxPendingDraws = 256;
 
@@ -128,7 +128,7 @@ void Pipeline::bin_draw(const DrawCall& call, const TileGrid& grid, DrawStats* s
   size_t binned = 0;
   for (size_t c = 0; c < num_chunks; ++c) {
     *stats += chunks[c].batch.stats;
-    for (const std::vector<TriangleSetup>& t : chunks[c].tiles) binned += t.size();
+    for (const auto& t : chunks[c].tiles) binned += t.size();  // whatever a tile list holds
   }
   if (binned == 0) return;  // nothing reaches a tile: the slot stays free
 
