@@ -62,9 +62,14 @@ uint64_t alpha_test_bits(Cmp func, const float* a, float ref, int n) {
   return ~uint64_t{0};
 }
 
+// The lane loops below take [lo, hi) as arguments but are inlined into blend_run's two
+// builds, one of which has constant bounds (a full batch): the loops then have a constant trip
+// count and no remainder handling.
+#define FXR_INLINE [[gnu::always_inline]] inline
+
 // factor[l] for channel c (3 = alpha) of blend factor b, as merge_pixel's blend_factor.
-void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s, const Plane* d, int lo,
-                  int hi, float* out) {
+FXR_INLINE void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s,
+                             const Plane* d, int lo, int hi, float* out) {
   switch (b) {
     case Blend::Zero:
       for (int l = lo; l < hi; ++l) out[l] = 0.0f;
@@ -120,8 +125,8 @@ void factor_plane(const OutputMergerPlan& p, Blend b, int c, const Plane* s, con
 }
 
 // out = s OP d with factors fs, fd, as merge_pixel's blend_op.
-void blend_plane(BlendOp op, const float* s, const float* fs, const float* d, const float* fd,
-                 int lo, int hi, float* out) {
+FXR_INLINE void blend_plane(BlendOp op, const float* s, const float* fs, const float* d,
+                            const float* fd, int lo, int hi, float* out) {
   switch (op) {
     case BlendOp::Add:
       for (int l = lo; l < hi; ++l) out[l] = s[l] * fs[l] + d[l] * fd[l];
@@ -210,18 +215,76 @@ struct BlendScratch {
   alignas(64) uint32_t packed[kBatchLanes];
 };
 
-// Blends and stores the live lanes of quads [q0, q1), whose positions are distinct.
-uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
-                   BlendScratch& w) {
+// SrcAlpha, InvSrcAlpha, Add on every channel, all written, no sRGB: "over", the most common
+// blend, which blend_run_impl evaluates in one loop per lane instead of planes of factors
+// (the same expressions as merge_pixel: s fs + d fd with fs = s.a, fd = 1 - s.a).
+bool over_blend(const OutputMergerPlan& p) {
+  return p.blend && p.src == Blend::SrcAlpha && p.dest == Blend::InvSrcAlpha &&
+         p.op == BlendOp::Add && p.src_alpha == Blend::SrcAlpha &&
+         p.dest_alpha == Blend::InvSrcAlpha && p.op_alpha == BlendOp::Add && !p.srgb_write &&
+         p.write_mask == 0xf;
+}
+
+// Stores w.packed for the live lanes of quads [q0, q1); returns how many (blend_run_impl).
+template <bool kFull, typename QuadRow>
+FXR_INLINE uint64_t store_run(RenderTarget& rt, const MergeBatch& b, uint64_t live, int q0, int q1,
+                              const BlendScratch& w, const QuadRow& quad_row) {
+  if constexpr (kFull) {
+    for (int q = 0; q < kBatchQuads; ++q) {
+      std::memcpy(quad_row(q, 0), &w.packed[4 * q], 8);
+      std::memcpy(quad_row(q, 1), &w.packed[4 * q + 2], 8);
+    }
+    return kBatchLanes;
+  } else {
+    uint64_t written = 0;
+    for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
+    return written;
+  }
+}
+
+// Blends and stores the live lanes of quads [q0, q1), whose positions are distinct. kFull: the
+// whole batch (q0 = 0, q1 = kBatchQuads), every lane live and every quad inside the target,
+// the common case of a large triangle; the bounds are then constants and the quads are read
+// and written as two rows of two pixels without looking at the mask.
+template <bool kFull>
+FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live,
+                                   int q0, int q1, BlendScratch& w) {
+  if constexpr (kFull) q0 = 0, q1 = kBatchQuads;
   RenderTarget& rt = *p.target;
   const int lo = 4 * q0, hi = 4 * q1;
   const bool reads_dest = p.blend || p.write_mask != 0xf;
+  // The full build addresses pixels through locals: the stores go through bytes, which may
+  // alias anything, so fields read through pointers would be read again after every store.
+  uint8_t* const pixels = rt.unorm8.data();
+  const size_t row = static_cast<size_t>(rt.width) * 4;
+  const int* const xs = b.x;
+  const int* const ys = b.y;
+  auto quad_row = [&](int q, int r) {
+    return pixels + static_cast<size_t>(ys[q] + r) * row + static_cast<size_t>(xs[q]) * 4;
+  };
   if (reads_dest) {
-    for (int q = q0; q < q1; ++q) load_quad(rt, b, q, live, &w.dest[4 * q]);
-    for (int c = 0; c < 4; ++c) {
-      for (int l = lo; l < hi; ++l) {
-        w.d[c][l] = unorm8_to_float(static_cast<uint8_t>(w.dest[l] >> (8 * c)));
+    for (int q = q0; q < q1; ++q) {
+      if constexpr (kFull) {
+        std::memcpy(&w.dest[4 * q], quad_row(q, 0), 8);
+        std::memcpy(&w.dest[4 * q + 2], quad_row(q, 1), 8);
+      } else {
+        load_quad(rt, b, q, live, &w.dest[4 * q]);
       }
+    }
+    if (over_blend(p)) {  // the whole blend in one loop, in registers (see over_blend)
+      for (int l = lo; l < hi; ++l) {
+        const float a = w.s[3][l], inv = 1.0f - a;  // factors SrcAlpha, InvSrcAlpha
+        uint32_t px = 0;
+        for (int c = 0; c < 4; ++c) {
+          const float d = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
+          px |= unorm8_bits(w.s[c][l] * a + d * inv) << (8 * c);  // blend_op Add
+        }
+        w.packed[l] = px;
+      }
+      return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
+    }
+    for (int c = 0; c < 4; ++c) {
+      for (int l = lo; l < hi; ++l) w.d[c][l] = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
     }
     if (p.srgb_write) {  // RGB decoded with the exact curve (a table), alpha as it is
       for (int c = 0; c < 3; ++c) {
@@ -257,10 +320,19 @@ uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live
   if (keep != 0) {  // masked channels keep the destination's bytes
     for (int l = lo; l < hi; ++l) w.packed[l] = (w.dest[l] & keep) | (w.packed[l] & ~keep);
   }
-  uint64_t written = 0;
-  for (int q = q0; q < q1; ++q) written += store_quad(rt, b, q, live, &w.packed[4 * q]);
-  return written;
+  return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
 }
+
+uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
+                   BlendScratch& w) {
+  return blend_run_impl<false>(p, b, live, q0, q1, w);
+}
+
+uint64_t blend_full_batch(const OutputMergerPlan& p, const MergeBatch& b, BlendScratch& w) {
+  return blend_run_impl<true>(p, b, ~uint64_t{0}, 0, kBatchQuads, w);
+}
+
+#undef FXR_INLINE
 
 }  // namespace
 
@@ -269,7 +341,8 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   const int n = 4 * b.num_quads;
   for (int c = 0; c < 4; ++c) {
     const float* src = b.color + static_cast<size_t>(c) * kBatchLanes;
-    for (int l = 0; l < n; ++l) {  // merge_pixel's saturate
+    // Every lane (a constant trip count; the planes hold kBatchLanes, lanes past n are unused).
+    for (int l = 0; l < kBatchLanes; ++l) {  // merge_pixel's saturate
       float v = src[l] > 0.0f ? src[l] : 0.0f;
       w.s[c][l] = v < 1.0f ? v : 1.0f;
     }
@@ -284,6 +357,20 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
     }
   }
 
+  if (live == ~uint64_t{0} && b.num_quads == kBatchQuads) {  // every lane of 16 quads
+    bool distinct_inside = true;
+    uint64_t seen = 0;  // as below: positions modulo 16 x 16 pixels, then the exact check
+    for (int q = 0; q < kBatchQuads && distinct_inside; ++q) {
+      const uint64_t bit = uint64_t{1} << ((b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3);
+      distinct_inside = quad_inside(*p.target, b, q);
+      if (seen & bit) {
+        for (int k = 0; k < q && distinct_inside; ++k)
+          distinct_inside = b.x[k] != b.x[q] || b.y[k] != b.y[q];
+      }
+      seen |= bit;
+    }
+    if (distinct_inside) return blend_full_batch(p, b, w);
+  }
   uint64_t written = 0;
   int start = 0;
   uint64_t seen = 0;  // quads of the run by position modulo 16 x 16 pixels: a cheap filter
