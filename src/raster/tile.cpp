@@ -108,7 +108,9 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
 // batch is merged in between.
 void TileRasterizer::finish_run() {
   if (run_first_ == s_.num_quads) return;
-  const interp::Isa isa = ctx_.om.isa;
+  // A run of one quad (most triangles of a dense mesh): the scalar twins, which give the same
+  // bits, cost less than setting up the SoA kernels for four lanes.
+  const interp::Isa isa = s_.num_quads - run_first_ == 1 ? interp::Isa::Scalar : ctx_.om.isa;
   QuadRun run;
   run.triangle = t_;
   run.quad_x = s_.quad_x;
