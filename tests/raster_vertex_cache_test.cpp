@@ -1,10 +1,11 @@
 // The front end with the per-vertex cache (outcodes and snapped positions computed once per
 // vertex, as Pipeline::draw does) against the front end computing them per triangle (as the
 // reference rasterizers do): the same triangles, field for field, on random indexed meshes
-// with vertices behind the eye, past the guard band and beyond 16.8.
+// with vertices behind the eye, past the guard band, beyond 16.8 and not finite.
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -53,6 +54,11 @@ TEST(RasterVertexCache, SameTrianglesAsPerTriangleFrontEnd) {
       sv.position.insert(sv.position.end(),
                          {range * (2 * unit(rng) - 1) * w, range * (2 * unit(rng) - 1) * w,
                           (1.2f * unit(rng) - 0.1f) * w, w});
+      if (kind == 3 && rng() % 2) {  // a non-finite component: the triangles using it drop
+        const float bad[] = {std::numeric_limits<float>::quiet_NaN(),
+                             std::numeric_limits<float>::infinity()};
+        sv.position[4 * v + rng() % 4] = bad[rng() % 2];
+      }
       sv.varyings.insert(sv.varyings.end(), {unit(rng), unit(rng)});
     }
     std::vector<uint32_t> indices(3 * 500);
@@ -88,6 +94,7 @@ TEST(RasterVertexCache, SameTrianglesAsPerTriangleFrontEnd) {
     for (size_t i = 0; i < want.triangles.size(); ++i)
       expect_same(want.triangles[i], got.triangles[i], i);
     EXPECT_EQ(want.clipped_varyings, got.clipped_varyings);
+    EXPECT_EQ(want.stats.triangles_in, got.stats.triangles_in);
     EXPECT_EQ(want.stats.triangles_drawn, got.stats.triangles_drawn);
     EXPECT_EQ(want.stats.triangles_culled, got.stats.triangles_culled);
     EXPECT_EQ(want.stats.triangles_clipped, got.stats.triangles_clipped);

@@ -55,19 +55,26 @@ FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_center
   return fe;
 }
 
+namespace {
+
+bool finite4(const float* p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
+}
+
+}  // namespace
+
 void prepare_vertex_cache(const DrawCall& call, VertexCache* cache) {
-  const size_t n = call.vertices->count;
-  cache->outcode.resize(n);
-  cache->snapped.resize(n);
-  cache->snapped_ok.resize(n);
+  cache->vertex.resize(call.vertices->count);
 }
 
 void cache_vertices(const FrontEnd& fe, uint32_t first, uint32_t last, VertexCache* cache) {
   const float* position = fe.call->vertices->position.data();
   for (uint32_t v = first; v < last; ++v) {
     const float* pos = position + 4 * size_t{v};
-    cache->outcode[v] = clip_outcode(fe.planes, pos);
-    cache->snapped_ok[v] = snap_vertex(fe.setup, pos, &cache->snapped[v]) ? 1 : 0;
+    CachedVertex& c = cache->vertex[v];
+    c.outcode = clip_outcode(fe.planes, pos);
+    c.snapped_ok = snap_vertex(fe.setup, pos, &c.snapped) ? 1 : 0;
+    c.finite = finite4(pos) ? 1 : 0;
   }
 }
 
@@ -79,10 +86,6 @@ constexpr int kMaxTargetSize = 16384;
 Rect intersect(Rect a, Rect b) {
   return Rect{std::max(a.left, b.left), std::max(a.top, b.top), std::min(a.right, b.right),
               std::min(a.bottom, b.bottom)};
-}
-
-bool finite4(const float* p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
 }
 
 void count(SetupResult r, DrawStats* s) {
@@ -219,16 +222,19 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   const int nv = static_cast<int>(sv.num_varyings);
   const float* pos[3] = {&sv.position[4 * size_t{v[0]}], &sv.position[4 * size_t{v[1]}],
                          &sv.position[4 * size_t{v[2]}]};
-  const VertexCache* cache = fe.vertex_cache;
+  const CachedVertex* cv[3] = {};
+  if (fe.vertex_cache) {
+    for (int i = 0; i < 3; ++i) cv[i] = &fe.vertex_cache->vertex[v[i]];
+  }
   uint32_t oc[3];
-  for (int i = 0; i < 3; ++i) oc[i] = cache ? cache->outcode[v[i]] : clip_outcode(fe.planes, pos[i]);
+  for (int i = 0; i < 3; ++i) oc[i] = cv[i] ? cv[i]->outcode : clip_outcode(fe.planes, pos[i]);
   TriangleSetup t;
   if ((oc[0] | oc[1] | oc[2]) == 0) {
     SetupResult r;
-    if (!cache) {
+    if (!cv[0]) {
       r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
-    } else if (cache->snapped_ok[v[0]] && cache->snapped_ok[v[1]] && cache->snapped_ok[v[2]]) {
-      const SnappedVertex snapped[3] = {cache->snapped[v[0]], cache->snapped[v[1]], cache->snapped[v[2]]};
+    } else if (cv[0]->snapped_ok && cv[1]->snapped_ok && cv[2]->snapped_ok) {
+      const SnappedVertex snapped[3] = {cv[0]->snapped, cv[1]->snapped, cv[2]->snapped};
       r = setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
     } else {
       r = SetupResult::Empty;  // as setup_triangle when a vertex does not snap
@@ -280,7 +286,11 @@ void process_primitives(const FrontEnd& fe, uint32_t first, uint32_t last, Trian
     int count = 0;
     if (!fetch(call, prim, v, &count)) continue;  // an index past the vertex buffer
     bool finite = true;
-    for (int i = 0; i < count; ++i) finite = finite && finite4(&sv.position[4 * size_t{v[i]}]);
+    if (count == 3 && fe.vertex_cache) {  // the cache is made for triangle draws only
+      for (int i = 0; i < 3; ++i) finite = finite && fe.vertex_cache->vertex[v[i]].finite;
+    } else {
+      for (int i = 0; i < count; ++i) finite = finite && finite4(&sv.position[4 * size_t{v[i]}]);
+    }
     if (count == 3) {
       ++out->stats.triangles_in;
       if (!finite) {

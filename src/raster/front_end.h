@@ -31,11 +31,17 @@ bool drawable(const DrawCall& call);
 Rect draw_rect(const DrawCall& call);
 
 // What the front end needs of each draw vertex, computed once per vertex instead of once per
-// triangle using it (about six in a closed mesh): the clip outcode and the snapped position.
+// triangle using it (about six in a closed mesh): whether the position is finite, the clip
+// outcode and the snapped position. One record per vertex, so a triangle's vertex costs one
+// cache miss instead of one per array (and none on the positions).
+struct CachedVertex {
+  SnappedVertex snapped;
+  uint32_t outcode;
+  uint8_t snapped_ok;  // snap_vertex's result
+  uint8_t finite;      // all four position components are finite
+};
 struct VertexCache {
-  std::vector<uint32_t> outcode;
-  std::vector<SnappedVertex> snapped;
-  std::vector<uint8_t> snapped_ok;  // snap_vertex's result
+  std::vector<CachedVertex> vertex;
 };
 
 struct FrontEnd {
