@@ -64,6 +64,78 @@ void early_depth_test(interp::Isa isa, const OutputMergerPlan& om, const int* qu
   generic::early_depth_test(om, quad_x, quad_y, first, end, zq, live);
 }
 
+void interpolate_mixed(interp::Isa isa, const MixedRun& run) {
+  switch (isa) {
+    case interp::Isa::Scalar:
+      interpolate_mixed_scalar(run);
+      return;
+    case interp::Isa::Sse4:
+      sse4::interpolate_mixed(run);
+      return;
+    case interp::Isa::Avx2:
+      avx2::interpolate_mixed(run);
+      return;
+    case interp::Isa::Avx512:
+      avx512::interpolate_mixed(run);
+      return;
+    case interp::Isa::Generic:
+      break;
+  }
+  generic::interpolate_mixed(run);
+}
+
+void quad_depths_mixed(interp::Isa isa, const OutputMergerPlan& om, const MixedRun& run, float* z,
+                       uint32_t* zq) {
+  switch (isa) {
+    case interp::Isa::Scalar:
+      quad_depths_mixed_scalar(om, run, z, zq);
+      return;
+    case interp::Isa::Sse4:
+      sse4::quad_depths_mixed(om, run, z, zq);
+      return;
+    case interp::Isa::Avx2:
+      avx2::quad_depths_mixed(om, run, z, zq);
+      return;
+    case interp::Isa::Avx512:
+      avx512::quad_depths_mixed(om, run, z, zq);
+      return;
+    case interp::Isa::Generic:
+      break;
+  }
+  generic::quad_depths_mixed(om, run, z, zq);
+}
+
+namespace {
+
+// Quad q of a mixed run as a run of its own.
+QuadRun single_quad(const MixedRun& run, int q) {
+  QuadRun r;
+  r.triangle = run.triangle[q];
+  r.quad_x = run.quad_x;
+  r.quad_y = run.quad_y;
+  r.first = q;
+  r.end = q + 1;
+  r.inputs = run.inputs;
+  r.num_inputs = run.num_inputs;
+  r.a0 = run.params[q];
+  r.d1 = run.params[q] + run.num_inputs;
+  r.d2 = run.params[q] + 2 * run.num_inputs;
+  r.need_barycentrics = run.need_barycentrics;
+  r.out = run.out;
+  return r;
+}
+
+}  // namespace
+
+void interpolate_mixed_scalar(const MixedRun& run) {
+  for (int q = run.first; q < run.end; ++q) interpolate_quads_scalar(single_quad(run, q));
+}
+
+void quad_depths_mixed_scalar(const OutputMergerPlan& om, const MixedRun& run, float* z,
+                              uint32_t* zq) {
+  for (int q = run.first; q < run.end; ++q) quad_depths_scalar(om, single_quad(run, q), z, zq);
+}
+
 void quad_depths_scalar(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq) {
   const TriangleSetup& t = *run.triangle;
   for (int q = run.first; q < run.end; ++q) {

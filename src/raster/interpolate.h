@@ -51,10 +51,36 @@ void early_depth_test(interp::Isa isa, const OutputMergerPlan& om, const int* qu
 void early_depth_test_scalar(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,
                              int first, int end, const uint32_t* zq, uint64_t* live);
 
+// Quads of several triangles (a dense mesh's triangles make a quad or two each): quad q has
+// its own triangle and inputs. The same per-lane values as a QuadRun of each quad alone; the
+// *_scalar twins are exactly that, the ISA builds spread every triangle's planes over its
+// lanes first, so the lane loops run over the whole batch at once.
+struct MixedRun {
+  const TriangleSetup* const* triangle = nullptr;  // quad q's triangle
+  const float* const* params = nullptr;  // quad q's triangle's a0, d1, d2: [3][num_inputs]
+  const int* quad_x = nullptr;
+  const int* quad_y = nullptr;
+  int first = 0, end = 0;
+  const PixelInput* inputs = nullptr;
+  size_t num_inputs = 0;
+  bool need_barycentrics = false;
+  float* out = nullptr;
+};
+
+void interpolate_mixed(interp::Isa isa, const MixedRun& run);
+void interpolate_mixed_scalar(const MixedRun& run);
+void quad_depths_mixed(interp::Isa isa, const OutputMergerPlan& om, const MixedRun& run, float* z,
+                       uint32_t* zq);
+void quad_depths_mixed_scalar(const OutputMergerPlan& om, const MixedRun& run, float* z,
+                              uint32_t* zq);
+
 #define FXR_DECLARE_ISA(ns)                                                                 \
   namespace ns {                                                                            \
   void interpolate_quads(const QuadRun& run);                                               \
   void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq); \
+  void interpolate_mixed(const MixedRun& run);                                              \
+  void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z,         \
+                         uint32_t* zq);                                                     \
   void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,   \
                         int first, int end, const uint32_t* zq, uint64_t* live);            \
   }

@@ -47,6 +47,8 @@ uint64_t depth_pass_bits(const uint32_t* zq, const uint32_t* stored, int lo, int
   return bits;
 }
 
+void store_depths(const OutputMergerPlan& om, const float* z, uint32_t* zq, int lo, int hi);
+
 }  // namespace
 
 void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq) {
@@ -64,6 +66,13 @@ void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint3
     float l2 = l2x * dx + l2y * dy;
     z[l] = ((z0 + l1 * dz1) + l2 * dz2) + offset;
   }
+  store_depths(om, z, zq, lo, hi);
+}
+
+namespace {
+
+// zq[l] = stored_depth(z[l]) for lanes [lo, hi): stored_depth4's expressions.
+void store_depths(const OutputMergerPlan& om, const float* z, uint32_t* zq, int lo, int hi) {
   const float min_z = om.min_z, max_z = om.max_z;
   if (om.depth_stencil->format == DepthFormat::D32F) {  // stored_depth4's expressions
     for (int l = lo; l < hi; ++l) {
@@ -81,6 +90,32 @@ void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint3
     double d = static_cast<double>(c) * static_cast<double>(kD24Max) + 0.5;
     zq[l] = static_cast<uint32_t>(static_cast<int32_t>(d));
   }
+}
+
+}  // namespace
+
+void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z, uint32_t* zq) {
+  const int lo = 4 * run.first, hi = 4 * run.end;
+  alignas(64) float dx[kBatchLanes], dy[kBatchLanes], l1x[kBatchLanes], l1y[kBatchLanes],
+      l2x[kBatchLanes], l2y[kBatchLanes], z0[kBatchLanes], dz1[kBatchLanes], dz2[kBatchLanes],
+      offset[kBatchLanes];
+  for (int q = run.first; q < run.end; ++q) {  // each quad's triangle over its four lanes
+    const TriangleSetup& t = *run.triangle[q];
+    const int qx = run.quad_x[q], qy = run.quad_y[q];
+    for (int i = 0; i < 4; ++i) {
+      const int l = 4 * q + i;
+      dx[l] = static_cast<float>((qx + (i & 1)) * kSubpixelOne - t.x0);
+      dy[l] = static_cast<float>((qy + (i >> 1)) * kSubpixelOne - t.y0);
+      l1x[l] = t.l1x, l1y[l] = t.l1y, l2x[l] = t.l2x, l2y[l] = t.l2y;
+      z0[l] = t.z0, dz1[l] = t.dz1, dz2[l] = t.dz2, offset[l] = t.depth_offset;
+    }
+  }
+  for (int l = lo; l < hi; ++l) {
+    float l1 = l1x[l] * dx[l] + l1y[l] * dy[l];
+    float l2 = l2x[l] * dx[l] + l2y[l] * dy[l];
+    z[l] = ((z0[l] + l1 * dz1[l]) + l2 * dz2[l]) + offset[l];
+  }
+  store_depths(om, z, zq, lo, hi);
 }
 
 void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y, int first,
@@ -177,6 +212,69 @@ void interpolate_quads(const QuadRun& run) {
     float* out = run.out + i * kBatchLanes;
     const float a = run.a0[i], d1 = run.d1[i], d2 = run.d2[i];
     for (int l = lo; l < hi; ++l) out[l] = (a + b1[l] * d1) + b2[l] * d2;
+  }
+}
+
+}  // namespace fxr::raster::FXR_ISA
+
+namespace fxr::raster::FXR_ISA {
+
+void interpolate_mixed(const MixedRun& run) {
+  const int lo = 4 * run.first, hi = 4 * run.end;
+  alignas(64) float dx[kBatchLanes], dy[kBatchLanes], b1[kBatchLanes], b2[kBatchLanes];
+  alignas(64) float a[kBatchLanes], d1[kBatchLanes], d2[kBatchLanes];
+  for (size_t i = 0; i < run.num_inputs; ++i) {
+    float* out = run.out + i * kBatchLanes;
+    switch (run.inputs[i].source) {
+      case InputSource::VPosX:
+        for (int q = run.first; q < run.end; ++q) {
+          for (int k = 0; k < 4; ++k) out[4 * q + k] = static_cast<float>(run.quad_x[q] + (k & 1));
+        }
+        break;
+      case InputSource::VPosY:
+        for (int q = run.first; q < run.end; ++q) {
+          for (int k = 0; k < 4; ++k) out[4 * q + k] = static_cast<float>(run.quad_y[q] + (k >> 1));
+        }
+        break;
+      case InputSource::Varying:
+        break;  // below, once the barycentrics are known
+      default:
+        for (int q = run.first; q < run.end; ++q) {
+          for (int k = 0; k < 4; ++k) out[4 * q + k] = run.params[q][i];
+        }
+        break;
+    }
+  }
+  if (!run.need_barycentrics) return;
+  alignas(64) float p1x[kBatchLanes], p1y[kBatchLanes], p2x[kBatchLanes], p2y[kBatchLanes],
+      q0[kBatchLanes], qx[kBatchLanes], qy[kBatchLanes];
+  for (int q = run.first; q < run.end; ++q) {  // each quad's triangle over its four lanes
+    const TriangleSetup& t = *run.triangle[q];
+    const int x = run.quad_x[q], y = run.quad_y[q];
+    for (int k = 0; k < 4; ++k) {
+      const int l = 4 * q + k;
+      dx[l] = static_cast<float>((x + (k & 1)) * kSubpixelOne - t.x0);
+      dy[l] = static_cast<float>((y + (k >> 1)) * kSubpixelOne - t.y0);
+      p1x[l] = t.p1x, p1y[l] = t.p1y, p2x[l] = t.p2x, p2y[l] = t.p2y;
+      q0[l] = t.q0, qx[l] = t.qx, qy[l] = t.qy;
+    }
+  }
+  for (int l = lo; l < hi; ++l) {
+    float f1 = p1x[l] * dx[l] + p1y[l] * dy[l];
+    float f2 = p2x[l] * dx[l] + p2y[l] * dy[l];
+    float r = 1.0f / (q0[l] + (qx[l] * dx[l] + qy[l] * dy[l]));
+    b1[l] = f1 * r;
+    b2[l] = f2 * r;
+  }
+  const size_t n = run.num_inputs;
+  for (size_t i = 0; i < n; ++i) {
+    if (run.inputs[i].source != InputSource::Varying) continue;
+    for (int q = run.first; q < run.end; ++q) {
+      const float* p = run.params[q];
+      for (int k = 0; k < 4; ++k) a[4 * q + k] = p[i], d1[4 * q + k] = p[n + i], d2[4 * q + k] = p[2 * n + i];
+    }
+    float* out = run.out + i * kBatchLanes;
+    for (int l = lo; l < hi; ++l) out[l] = (a[l] + b1[l] * d1[l]) + b2[l] * d2[l];
   }
 }
 

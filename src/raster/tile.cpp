@@ -12,9 +12,7 @@ void TileScratch::prepare(const PixelShader& ps) {
   inputs.assign(n * kBatchLanes, 0.0f);
   color.assign(static_cast<size_t>(4 * std::max(ps.num_targets, 1)) * kBatchLanes, 0.0f);
   depth.assign(kBatchLanes, 0.0f);
-  a0.assign(n, 0.0f);
-  d1.assign(n, 0.0f);
-  d2.assign(n, 0.0f);
+  params.assign(3 * n * (kBatchQuads + 1), 0.0f);
   num_quads = 0;
   live = 0;
   stats = DrawStats{};
@@ -43,7 +41,7 @@ class TileRasterizer {
   void line(int x0, int y0, int x1, int y1);
   void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
-  void finish_run();
+  void finish_pending();
   int compact_run(int first, int end);
   uint64_t traced_merge(const MergeBatch& m, uint64_t shader_live);
 
@@ -52,7 +50,10 @@ class TileRasterizer {
   unsigned worker_;
   TileScratch& s_;
   const TriangleSetup* t_ = nullptr;
-  int run_first_ = 0;  // the batch's quads from here on are t_'s and not yet interpolated
+  int pending_first_ = 0;  // the batch's quads from here on are not yet interpolated
+  int slots_used_ = 0;     // parameter slots of their triangles
+  int slot_ = 0;           // t_'s slot
+  bool slot_taken_ = false;  // t_ has a pending quad (so slot_ is among the used ones)
 };
 
 void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch& batch) {
@@ -63,7 +64,11 @@ void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch&
   const float* v1 = vertex_varyings(call, batch, t.vertex[1]);
   const float* v2 = vertex_varyings(call, batch, t.vertex[2]);
   const float* vf = vertex_varyings(call, batch, t.flat_vertex);
-  for (size_t i = 0; i < ps_.inputs.size(); ++i) {
+  const size_t n = ps_.inputs.size();
+  slot_ = slots_used_;
+  slot_taken_ = false;
+  float* p = s_.params.data() + static_cast<size_t>(slot_) * 3 * n;
+  for (size_t i = 0; i < n; ++i) {
     const PixelInput& in = ps_.inputs[i];
     float a = 0.0f, d1 = 0.0f, d2 = 0.0f;
     bool has = in.varying < nv;  // a varying the vertex stage did not produce reads as 0
@@ -84,56 +89,67 @@ void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch&
       case InputSource::VPosY:
         break;
     }
-    s_.a0[i] = a, s_.d1[i] = d1, s_.d2[i] = d2;
+    p[i] = a, p[n + i] = d1, p[2 * n + i] = d2;
   }
 }
 
 // Quads are only recorded here; their depth, the early depth test and the inputs are
-// computed a run of quads at a time (finish_run).
+// computed for all pending quads at once (finish_pending), whichever triangles made them.
 void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   const int q = s_.num_quads;
+  if (!slot_taken_) {
+    slot_taken_ = true;
+    ++slots_used_;
+  }
   s_.quad_x[q] = qx;
   s_.quad_y[q] = qy;
   s_.quad_front[q] = t_->front;
   s_.quad_triangle[q] = t_;
+  s_.quad_params[q] = s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
   s_.live |= uint64_t{mask} << (4 * q);
   if (++s_.num_quads < kBatchQuads) return;
-  finish_run();
+  finish_pending();
   if (s_.num_quads == kBatchQuads) flush();  // else early depth rejected some: keep filling
 }
 
-// The quads t_ added since the last run, while a0/d1/d2 still hold t_'s: depth, early depth
-// test (a quad with no lane left is dropped from the batch, so it is never shaded), inputs.
-// Deferring the early test to here sees the same depth buffer as testing in emit would: no
-// batch is merged in between.
-void TileRasterizer::finish_run() {
-  if (run_first_ == s_.num_quads) return;
-  // A run of one quad (most triangles of a dense mesh): the scalar twins, which give the same
-  // bits, cost less than setting up the SoA kernels for four lanes.
-  const interp::Isa isa = s_.num_quads - run_first_ == 1 ? interp::Isa::Scalar : ctx_.om.isa;
-  QuadRun run;
-  run.triangle = t_;
-  run.quad_x = s_.quad_x;
-  run.quad_y = s_.quad_y;
-  run.first = run_first_;
-  run.end = s_.num_quads;
-  if (ctx_.need_z) {
-    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
-    if (ctx_.om.early_depth) {
-      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
-      run.end = compact_run(run.first, run.end);
-      s_.num_quads = run.end;
+// The pending quads: depth, early depth test (a quad with no lane left is dropped from the
+// batch, so it is never shaded), inputs. Testing here sees the same depth buffer as testing
+// each quad as it is made would: no batch is merged in between. So the batches hold the same
+// quads as a triangle-by-triangle walk, and each lane's values depend only on its triangle.
+void TileRasterizer::finish_pending() {
+  if (pending_first_ < s_.num_quads) {
+    const interp::Isa isa = ctx_.om.isa;
+    MixedRun run;
+    run.triangle = s_.quad_triangle;
+    run.params = s_.quad_params;
+    run.quad_x = s_.quad_x;
+    run.quad_y = s_.quad_y;
+    run.first = pending_first_;
+    run.end = s_.num_quads;
+    if (ctx_.need_z) {
+      quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
+      if (ctx_.om.early_depth) {
+        early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq,
+                         &s_.live);
+        run.end = compact_run(run.first, run.end);
+        s_.num_quads = run.end;
+      }
     }
+    run.inputs = ps_.inputs.data();
+    run.num_inputs = ps_.inputs.size();
+    run.need_barycentrics = ctx_.need_barycentrics;
+    run.out = s_.inputs.data();
+    if (run.end > run.first) interpolate_mixed(isa, run);
+    pending_first_ = s_.num_quads;
   }
-  run.inputs = ps_.inputs.data();
-  run.num_inputs = ps_.inputs.size();
-  run.a0 = s_.a0.data();
-  run.d1 = s_.d1.data();
-  run.d2 = s_.d2.data();
-  run.need_barycentrics = ctx_.need_barycentrics;
-  run.out = s_.inputs.data();
-  if (run.end > run.first) interpolate_quads(isa, run);
-  run_first_ = s_.num_quads;
+  // No quad is pending: t_'s inputs move to slot 0 for the quads it may still make.
+  const size_t n3 = 3 * ps_.inputs.size();
+  if (slot_ != 0) {
+    std::copy_n(s_.params.data() + static_cast<size_t>(slot_) * n3, n3, s_.params.data());
+  }
+  slot_ = 0;
+  slots_used_ = 0;
+  slot_taken_ = false;
 }
 
 // Removes the quads of [first, end) without live lanes, keeping the others' order; returns
@@ -149,6 +165,7 @@ int TileRasterizer::compact_run(int first, int end) {
       s_.quad_y[to] = s_.quad_y[q];
       s_.quad_front[to] = s_.quad_front[q];
       s_.quad_triangle[to] = s_.quad_triangle[q];
+      s_.quad_params[to] = s_.quad_params[q];
       for (int i = 0; i < 4; ++i) {
         s_.z[4 * to + i] = s_.z[4 * q + i];
         s_.zq[4 * to + i] = s_.zq[4 * q + i];
@@ -165,8 +182,8 @@ int TileRasterizer::compact_run(int first, int end) {
 }
 
 void TileRasterizer::flush() {
-  finish_run();
-  run_first_ = 0;
+  finish_pending();
+  pending_first_ = 0;
   const int nq = s_.num_quads;
   if (nq == 0) return;
   PixelBatch b;
@@ -289,7 +306,6 @@ void TileRasterizer::triangle(const TriangleSetup& t, const TriangleBatch& batch
   } else {
     cover(x0, y0, x1, y1);
   }
-  finish_run();
 }
 
 void TileRasterizer::cover(int x0, int y0, int x1, int y1) {

@@ -44,8 +44,12 @@ struct alignas(64) TileScratch {
   const TriangleSetup* quad_triangle[kBatchQuads];  // read only by a trace
   int num_quads = 0;
   uint64_t live = 0;
-  // The current triangle's inputs: value = (a0 + b1 d1) + b2 d2 (d1 = d2 = 0 for constants).
-  std::vector<float> a0, d1, d2;
+  // Inputs of the triangles with quads not yet interpolated, value = (a0 + b1 d1) + b2 d2
+  // (d1 = d2 = 0 for constants): slot s is params[s * 3 num_inputs ..], a0 then d1 then d2.
+  // A pending quad is in the batch and each such triangle has one, so kBatchQuads + 1 slots
+  // (with the triangle being begun) are enough.
+  std::vector<float> params;
+  const float* quad_params[kBatchQuads];
   DrawStats stats;
 
   void prepare(const PixelShader& ps);
