@@ -21,22 +21,21 @@ struct TileGrid {
 };
 
 struct BinnedChunk {
-  // The clipped vertices' varyings and the counts; batch.triangles is only a small staging
-  // buffer between the front end and bin_triangles.
+  // The chunk's triangles in submission order, the clipped vertices' varyings and the counts.
   TriangleBatch batch;
-  // Tile t's triangles, copied in submission order: a tile reads its triangles sequentially
-  // instead of gathering them from the whole draw (with many small triangles that gather was
-  // most of the time), and each setup is written once and read once.
-  std::vector<std::vector<TriangleSetup>> tiles;
+  // Tile t's triangles: indices into batch.triangles, increasing. A setup record is ~200
+  // bytes and most triangles of a dense mesh touch one tile, so an index is written instead
+  // of a copy; a tile still reads its triangles forward through the chunk's array.
+  std::vector<std::vector<uint32_t>> tiles;
 };
 
 // Prepares chunk for a draw on `grid` (keeping the memory of earlier draws).
 void begin_binning(const TileGrid& grid, BinnedChunk* chunk);
 
-// Appends each triangle of `tris` to the tiles it touches, skipping tiles that one of its
-// edges rejects entirely (exact edge functions at the tile's corners).
-void bin_triangles(const TileGrid& grid, const std::vector<TriangleSetup>& tris,
-                   BinnedChunk* chunk);
+// Appends each triangle batch.triangles[first..] of the chunk to the tiles it touches,
+// skipping tiles that one of its edges rejects entirely (exact edge functions at the tile's
+// corners).
+void bin_triangles(const TileGrid& grid, size_t first, BinnedChunk* chunk);
 
 // Largest value of the edge function k of t over the pixels of r (inclusive bounds).
 inline int64_t edge_max(const TriangleSetup& t, int k, int x0, int y0, int x1, int y1) {

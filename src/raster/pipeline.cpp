@@ -76,10 +76,10 @@ DrawStats Pipeline::draw(const DrawCall& call) {
     begin_binning(grid, &chunk);
     const uint32_t first = static_cast<uint32_t>(c) * per_chunk;
     const uint32_t last = std::min(n_tris, first + per_chunk);
-    for (uint32_t a = first; a < last; a += kStagingTriangles) {  // staging stays in cache
-      chunk.batch.triangles.clear();
+    for (uint32_t a = first; a < last; a += kStagingTriangles) {  // binned while in cache
+      const size_t binned = chunk.batch.triangles.size();
       process_primitives(fe, a, std::min(last, a + kStagingTriangles), &chunk.batch);
-      bin_triangles(grid, chunk.batch.triangles, &chunk);
+      bin_triangles(grid, binned, &chunk);
     }
   });
 

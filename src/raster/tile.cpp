@@ -371,8 +371,8 @@ void rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScrat
   prefetch_tile(ctx, rect);
   for (size_t c = 0; c < ctx.num_chunks; ++c) {
     const BinnedChunk& chunk = ctx.chunks[c];
-    for (const TriangleSetup& t : chunk.tiles[static_cast<size_t>(tile)]) {
-      r.triangle(t, chunk.batch, rect);
+    for (const uint32_t i : chunk.tiles[static_cast<size_t>(tile)]) {
+      r.triangle(chunk.batch.triangles[i], chunk.batch, rect);
     }
   }
   r.flush();
