@@ -1,5 +1,5 @@
 // Setup's early Empty for small solid triangles (SetupParams::empty_if_uncovered): a
-// triangle inside a 2x2 pixel box that covers none of its samples is Empty, one covering a
+// triangle inside a kEmptyTestBox (3x3) pixel box that covers none of its samples is Empty, one covering a
 // sample is Drawn and covers it, and without the flag (point and wireframe fill) both are
 // Drawn as before.
 #include <gtest/gtest.h>
@@ -56,7 +56,7 @@ TEST(RasterSetupSmall, EmptyExactlyWhenNoSampleIsCovered) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   const SetupParams solid = params(FillMode::Solid), plain = params(FillMode::Wireframe);
-  int empty = 0, drawn = 0;
+  int empty = 0, drawn = 0, wide = 0;
   for (int i = 0; i < 20000; ++i) {
     const float cx = 8 + 40 * u(rng), cy = 8 + 40 * u(rng), r = 0.2f + 1.6f * u(rng);
     float xy[3][2];
@@ -70,7 +70,8 @@ TEST(RasterSetupSmall, EmptyExactlyWhenNoSampleIsCovered) {
     bool any = false;
     for (int y = b.min_y; y <= b.max_y; ++y)
       for (int x = b.min_x; x <= b.max_x; ++x) any = any || covers(b, x, y);
-    const bool small = b.max_x - b.min_x < 2 && b.max_y - b.min_y < 2;
+    const bool small = b.max_x - b.min_x < kEmptyTestBox && b.max_y - b.min_y < kEmptyTestBox;
+    wide += small && !any && (b.max_x - b.min_x == 2 || b.max_y - b.min_y == 2) ? 1 : 0;
     EXPECT_EQ(ra, small && !any ? SetupResult::Empty : SetupResult::Drawn) << i;
     if (ra == SetupResult::Drawn) {
       EXPECT_EQ(a.edge_c[0], b.edge_c[0]);
@@ -83,6 +84,7 @@ TEST(RasterSetupSmall, EmptyExactlyWhenNoSampleIsCovered) {
   }
   EXPECT_GT(empty, 1000);
   EXPECT_GT(drawn, 1000);
+  EXPECT_GT(wide, 100);  // uncovered triangles three pixels wide or high
 }
 
 }  // namespace

@@ -95,7 +95,8 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
     t->edge_dy[k] = B * kSubpixelOne;
     t->edge_c[k] = top_left ? C : C - 1;
   }
-  if (p.empty_if_uncovered && t->max_x - t->min_x < 2 && t->max_y - t->min_y < 2) {
+  if (p.empty_if_uncovered && t->max_x - t->min_x < kEmptyTestBox &&
+      t->max_y - t->min_y < kEmptyTestBox) {
     bool any = false;  // the rasterizer's exact test (covers()) on the box's samples
     for (int py = t->min_y; py <= t->max_y && !any; ++py) {
       for (int px = t->min_x; px <= t->max_x && !any; ++px) {

@@ -70,12 +70,15 @@ struct SetupParams {
   Cull cull = Cull::CCW;
   float depth_bias = 0, slope_scale = 0;
   bool d3d10_pixel_centers = false;
-  // Solid fill: a triangle whose box is at most 2x2 pixels and covers none of their samples
-  // is Empty, found before the interpolation planes are made (meshes of pixel-sized
-  // triangles have many). Not for point and wireframe fill, whose points and edges may light
-  // pixels the solid triangle does not cover.
+  // Solid fill: a triangle whose box is at most kEmptyTestBox pixels square and covers none
+  // of their samples is Empty, found before the interpolation planes are made (meshes of
+  // pixel-sized triangles have many: on a 1M-triangle sphere at 1024x1024 one drawn triangle
+  // in eight, nearly all in boxes up to 3x3). Not for point and wireframe fill, whose points
+  // and edges may light pixels the solid triangle does not cover.
   bool empty_if_uncovered = false;
 };
+
+inline constexpr int kEmptyTestBox = 3;
 
 SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect rect,
                               bool d3d10_pixel_centers);
