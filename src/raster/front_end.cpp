@@ -235,7 +235,9 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
       r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
     } else if (cv[0]->snapped_ok && cv[1]->snapped_ok && cv[2]->snapped_ok) {
       const SnappedVertex snapped[3] = {cv[0]->snapped, cv[1]->snapped, cv[2]->snapped};
-      r = setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
+      r = culled_area2(fe.setup, snapped_area2(snapped))
+              ? SetupResult::Culled  // as setup_snapped_triangle would say, without the call
+              : setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
     } else {
       r = SetupResult::Empty;  // as setup_triangle when a vertex does not snap
     }

@@ -66,11 +66,9 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
                                    TriangleSetup* t) {
   Snapped v[3] = {snapped[0], snapped[1], snapped[2]};
   uint32_t r[3] = {ref[0], ref[1], ref[2]};
-  int64_t e =
-      int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) - int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
-  if (e == 0) return SetupResult::Culled;
-  bool front = e > 0;  // clockwise with y down
-  if ((front && p.cull == Cull::CW) || (!front && p.cull == Cull::CCW)) return SetupResult::Culled;
+  int64_t e = snapped_area2(v);
+  if (culled_area2(p, e)) return SetupResult::Culled;
+  const bool front = e > 0;  // clockwise with y down
   if (!front) {  // make it clockwise; vertex 0 stays the interpolation anchor
     std::swap(v[1], v[2]);
     std::swap(r[1], r[2]);

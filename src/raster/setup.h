@@ -92,6 +92,20 @@ struct SnappedVertex {
   float z, w;
 };
 
+// Twice the signed screen area of snapped vertices v[0..2] (> 0: clockwise with y down), and
+// whether setup_snapped_triangle culls a triangle of that area. Inline so that the front end
+// can drop culled triangles (half of a closed mesh, and most zero-area ones of a dense mesh)
+// before calling setup; setup uses the same two functions, so the result is the same.
+inline int64_t snapped_area2(const SnappedVertex v[3]) {
+  return int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) -
+         int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
+}
+inline bool culled_area2(const SetupParams& p, int64_t e) {
+  if (e == 0) return true;
+  const bool front = e > 0;
+  return (front && p.cull == Cull::CW) || (!front && p.cull == Cull::CCW);
+}
+
 // Divide, viewport, snap. False when the result is not finite or outside 16.8 (which the
 // guard band prevents for any input that passed clipping; this is the last line of defence).
 bool snap_vertex(const SetupParams& params, const float* pos, SnappedVertex* out);
