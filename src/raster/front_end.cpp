@@ -277,12 +277,47 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   }
 }
 
+// process_primitives for a solid, untraced, indexed triangle list with the vertex cache: the
+// triangles the cache shows to be culled (finite, inside every plane, snapped, culled by
+// facing or zero area: most of a dense closed mesh) are counted here, the others go to
+// process_triangle, which would find the same.
+void process_cached_list(const FrontEnd& fe, uint32_t first, uint32_t last, TriangleBatch* out) {
+  const DrawCall& call = *fe.call;
+  const uint32_t nv = call.vertices->count;
+  const CachedVertex* cache = fe.vertex_cache->vertex.data();
+  for (uint32_t prim = first; prim < last; ++prim) {
+    const uint32_t v[3] = {call.indices[3 * prim], call.indices[3 * prim + 1],
+                           call.indices[3 * prim + 2]};
+    if (v[0] >= nv || v[1] >= nv || v[2] >= nv) continue;  // an index past the vertex buffer
+    ++out->stats.triangles_in;
+    const CachedVertex &a = cache[v[0]], &b = cache[v[1]], &c = cache[v[2]];
+    if (!(a.finite && b.finite && c.finite)) {
+      ++out->stats.triangles_culled;  // NaN/inf positions: dropped (D3D11 15.4)
+      continue;
+    }
+    if ((a.outcode | b.outcode | c.outcode) == 0 && a.snapped_ok && b.snapped_ok &&
+        c.snapped_ok) {
+      const SnappedVertex snapped[3] = {a.snapped, b.snapped, c.snapped};
+      if (culled_area2(fe.setup, snapped_area2(snapped))) {
+        ++out->stats.triangles_culled;
+        continue;
+      }
+    }
+    process_triangle(fe, prim, v, out);
+  }
+}
+
 }  // namespace
 
 void process_primitives(const FrontEnd& fe, uint32_t first, uint32_t last, TriangleBatch* out) {
   const DrawCall& call = *fe.call;
   const ShadedVertices& sv = *call.vertices;
   const FillMode fill = call.state->fill_mode;
+  if (fe.vertex_cache && !fe.trace && fill == FillMode::Solid && call.indices &&
+      call.topology == Topology::TriangleList) {
+    process_cached_list(fe, first, last, out);
+    return;
+  }
   for (uint32_t prim = first; prim < last; ++prim) {
     uint32_t v[3];
     int count = 0;
