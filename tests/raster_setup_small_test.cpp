@@ -1,7 +1,7 @@
 // Setup's early Empty for small solid triangles (SetupParams::empty_if_uncovered): a
-// triangle inside a kEmptyTestBox (3x3) pixel box that covers none of its samples is Empty, one covering a
-// sample is Drawn and covers it, and without the flag (point and wireframe fill) both are
-// Drawn as before.
+// triangle inside a kEmptyTestBox (3x3) pixel box that covers none of its samples is Empty, one
+// covering a sample is Drawn and covers it, and without the flag (point and wireframe fill) both
+// are Drawn as before.
 #include <gtest/gtest.h>
 
 #include <random>

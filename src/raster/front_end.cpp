@@ -295,8 +295,7 @@ void process_cached_list(const FrontEnd& fe, uint32_t first, uint32_t last, Tria
       ++out->stats.triangles_culled;  // NaN/inf positions: dropped (D3D11 15.4)
       continue;
     }
-    if ((a.outcode | b.outcode | c.outcode) == 0 && a.snapped_ok && b.snapped_ok &&
-        c.snapped_ok) {
+    if ((a.outcode | b.outcode | c.outcode) == 0 && a.snapped_ok && b.snapped_ok && c.snapped_ok) {
       const SnappedVertex snapped[3] = {a.snapped, b.snapped, c.snapped};
       if (culled_area2(fe.setup, snapped_area2(snapped))) {
         ++out->stats.triangles_culled;

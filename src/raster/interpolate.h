@@ -74,15 +74,14 @@ void quad_depths_mixed(interp::Isa isa, const OutputMergerPlan& om, const MixedR
 void quad_depths_mixed_scalar(const OutputMergerPlan& om, const MixedRun& run, float* z,
                               uint32_t* zq);
 
-#define FXR_DECLARE_ISA(ns)                                                                 \
-  namespace ns {                                                                            \
-  void interpolate_quads(const QuadRun& run);                                               \
-  void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq); \
-  void interpolate_mixed(const MixedRun& run);                                              \
-  void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z,         \
-                         uint32_t* zq);                                                     \
-  void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,   \
-                        int first, int end, const uint32_t* zq, uint64_t* live);            \
+#define FXR_DECLARE_ISA(ns)                                                                        \
+  namespace ns {                                                                                   \
+  void interpolate_quads(const QuadRun& run);                                                      \
+  void quad_depths(const OutputMergerPlan& om, const QuadRun& run, float* z, uint32_t* zq);        \
+  void interpolate_mixed(const MixedRun& run);                                                     \
+  void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z, uint32_t* zq); \
+  void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,          \
+                        int first, int end, const uint32_t* zq, uint64_t* live);                   \
   }
 FXR_DECLARE_ISA(generic)
 FXR_DECLARE_ISA(sse4)

@@ -271,7 +271,8 @@ void interpolate_mixed(const MixedRun& run) {
     if (run.inputs[i].source != InputSource::Varying) continue;
     for (int q = run.first; q < run.end; ++q) {
       const float* p = run.params[q];
-      for (int k = 0; k < 4; ++k) a[4 * q + k] = p[i], d1[4 * q + k] = p[n + i], d2[4 * q + k] = p[2 * n + i];
+      for (int k = 0; k < 4; ++k)
+        a[4 * q + k] = p[i], d1[4 * q + k] = p[n + i], d2[4 * q + k] = p[2 * n + i];
     }
     float* out = run.out + i * kBatchLanes;
     for (int l = lo; l < hi; ++l) out[l] = (a[l] + b1[l] * d1[l]) + b2[l] * d2[l];

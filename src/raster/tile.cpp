@@ -50,9 +50,9 @@ class TileRasterizer {
   unsigned worker_;
   TileScratch& s_;
   const TriangleSetup* t_ = nullptr;
-  int pending_first_ = 0;  // the batch's quads from here on are not yet interpolated
-  int slots_used_ = 0;     // parameter slots of their triangles
-  int slot_ = 0;           // t_'s slot
+  int pending_first_ = 0;    // the batch's quads from here on are not yet interpolated
+  int slots_used_ = 0;       // parameter slots of their triangles
+  int slot_ = 0;             // t_'s slot
   bool slot_taken_ = false;  // t_ has a pending quad (so slot_ is among the used ones)
 };
 
@@ -129,8 +129,7 @@ void TileRasterizer::finish_pending() {
     if (ctx_.need_z) {
       quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
       if (ctx_.om.early_depth) {
-        early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq,
-                         &s_.live);
+        early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
         run.end = compact_run(run.first, run.end);
         s_.num_quads = run.end;
       }
