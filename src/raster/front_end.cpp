@@ -55,19 +55,26 @@ FrontEnd make_front_end(const DrawCall& call, Rect rect, bool d3d10_pixel_center
   return fe;
 }
 
+namespace {
+
+bool finite4(const float* p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
+}
+
+}  // namespace
+
 void prepare_vertex_cache(const DrawCall& call, VertexCache* cache) {
-  const size_t n = call.vertices->count;
-  cache->outcode.resize(n);
-  cache->snapped.resize(n);
-  cache->snapped_ok.resize(n);
+  cache->vertex.resize(call.vertices->count);
 }
 
 void cache_vertices(const FrontEnd& fe, uint32_t first, uint32_t last, VertexCache* cache) {
   const float* position = fe.call->vertices->position.data();
   for (uint32_t v = first; v < last; ++v) {
     const float* pos = position + 4 * size_t{v};
-    cache->outcode[v] = clip_outcode(fe.planes, pos);
-    cache->snapped_ok[v] = snap_vertex(fe.setup, pos, &cache->snapped[v]) ? 1 : 0;
+    CachedVertex& c = cache->vertex[v];
+    c.outcode = clip_outcode(fe.planes, pos);
+    c.snapped_ok = snap_vertex(fe.setup, pos, &c.snapped) ? 1 : 0;
+    c.finite = finite4(pos) ? 1 : 0;
   }
 }
 
@@ -79,10 +86,6 @@ constexpr int kMaxTargetSize = 16384;
 Rect intersect(Rect a, Rect b) {
   return Rect{std::max(a.left, b.left), std::max(a.top, b.top), std::min(a.right, b.right),
               std::min(a.bottom, b.bottom)};
-}
-
-bool finite4(const float* p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
 }
 
 void count(SetupResult r, DrawStats* s) {
@@ -219,17 +222,22 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   const int nv = static_cast<int>(sv.num_varyings);
   const float* pos[3] = {&sv.position[4 * size_t{v[0]}], &sv.position[4 * size_t{v[1]}],
                          &sv.position[4 * size_t{v[2]}]};
-  const VertexCache* cache = fe.vertex_cache;
+  const CachedVertex* cv[3] = {};
+  if (fe.vertex_cache) {
+    for (int i = 0; i < 3; ++i) cv[i] = &fe.vertex_cache->vertex[v[i]];
+  }
   uint32_t oc[3];
-  for (int i = 0; i < 3; ++i) oc[i] = cache ? cache->outcode[v[i]] : clip_outcode(fe.planes, pos[i]);
+  for (int i = 0; i < 3; ++i) oc[i] = cv[i] ? cv[i]->outcode : clip_outcode(fe.planes, pos[i]);
   TriangleSetup t;
   if ((oc[0] | oc[1] | oc[2]) == 0) {
     SetupResult r;
-    if (!cache) {
+    if (!cv[0]) {
       r = setup_triangle(fe.setup, pos, v, v[0], prim, &t);
-    } else if (cache->snapped_ok[v[0]] && cache->snapped_ok[v[1]] && cache->snapped_ok[v[2]]) {
-      const SnappedVertex snapped[3] = {cache->snapped[v[0]], cache->snapped[v[1]], cache->snapped[v[2]]};
-      r = setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
+    } else if (cv[0]->snapped_ok && cv[1]->snapped_ok && cv[2]->snapped_ok) {
+      const SnappedVertex snapped[3] = {cv[0]->snapped, cv[1]->snapped, cv[2]->snapped};
+      r = culled_area2(fe.setup, snapped_area2(snapped))
+              ? SetupResult::Culled  // as setup_snapped_triangle would say, without the call
+              : setup_snapped_triangle(fe.setup, snapped, v, v[0], prim, &t);
     } else {
       r = SetupResult::Empty;  // as setup_triangle when a vertex does not snap
     }
@@ -269,18 +277,56 @@ void process_triangle(const FrontEnd& fe, uint32_t prim, const uint32_t v[3], Tr
   }
 }
 
+// process_primitives for a solid, untraced, indexed triangle list with the vertex cache: the
+// triangles the cache shows to be culled (finite, inside every plane, snapped, culled by
+// facing or zero area: most of a dense closed mesh) are counted here, the others go to
+// process_triangle, which would find the same.
+void process_cached_list(const FrontEnd& fe, uint32_t first, uint32_t last, TriangleBatch* out) {
+  const DrawCall& call = *fe.call;
+  const uint32_t nv = call.vertices->count;
+  const CachedVertex* cache = fe.vertex_cache->vertex.data();
+  for (uint32_t prim = first; prim < last; ++prim) {
+    const uint32_t v[3] = {call.indices[3 * prim], call.indices[3 * prim + 1],
+                           call.indices[3 * prim + 2]};
+    if (v[0] >= nv || v[1] >= nv || v[2] >= nv) continue;  // an index past the vertex buffer
+    ++out->stats.triangles_in;
+    const CachedVertex &a = cache[v[0]], &b = cache[v[1]], &c = cache[v[2]];
+    if (!(a.finite && b.finite && c.finite)) {
+      ++out->stats.triangles_culled;  // NaN/inf positions: dropped (D3D11 15.4)
+      continue;
+    }
+    if ((a.outcode | b.outcode | c.outcode) == 0 && a.snapped_ok && b.snapped_ok && c.snapped_ok) {
+      const SnappedVertex snapped[3] = {a.snapped, b.snapped, c.snapped};
+      if (culled_area2(fe.setup, snapped_area2(snapped))) {
+        ++out->stats.triangles_culled;
+        continue;
+      }
+    }
+    process_triangle(fe, prim, v, out);
+  }
+}
+
 }  // namespace
 
 void process_primitives(const FrontEnd& fe, uint32_t first, uint32_t last, TriangleBatch* out) {
   const DrawCall& call = *fe.call;
   const ShadedVertices& sv = *call.vertices;
   const FillMode fill = call.state->fill_mode;
+  if (fe.vertex_cache && !fe.trace && fill == FillMode::Solid && call.indices &&
+      call.topology == Topology::TriangleList) {
+    process_cached_list(fe, first, last, out);
+    return;
+  }
   for (uint32_t prim = first; prim < last; ++prim) {
     uint32_t v[3];
     int count = 0;
     if (!fetch(call, prim, v, &count)) continue;  // an index past the vertex buffer
     bool finite = true;
-    for (int i = 0; i < count; ++i) finite = finite && finite4(&sv.position[4 * size_t{v[i]}]);
+    if (count == 3 && fe.vertex_cache) {  // the cache is made for triangle draws only
+      for (int i = 0; i < 3; ++i) finite = finite && fe.vertex_cache->vertex[v[i]].finite;
+    } else {
+      for (int i = 0; i < count; ++i) finite = finite && finite4(&sv.position[4 * size_t{v[i]}]);
+    }
     if (count == 3) {
       ++out->stats.triangles_in;
       if (!finite) {

@@ -66,11 +66,9 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
                                    TriangleSetup* t) {
   Snapped v[3] = {snapped[0], snapped[1], snapped[2]};
   uint32_t r[3] = {ref[0], ref[1], ref[2]};
-  int64_t e =
-      int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) - int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
-  if (e == 0) return SetupResult::Culled;
-  bool front = e > 0;  // clockwise with y down
-  if ((front && p.cull == Cull::CW) || (!front && p.cull == Cull::CCW)) return SetupResult::Culled;
+  int64_t e = snapped_area2(v);
+  if (culled_area2(p, e)) return SetupResult::Culled;
+  const bool front = e > 0;  // clockwise with y down
   if (!front) {  // make it clockwise; vertex 0 stays the interpolation anchor
     std::swap(v[1], v[2]);
     std::swap(r[1], r[2]);
@@ -95,7 +93,8 @@ SetupResult setup_snapped_triangle(const SetupParams& p, const SnappedVertex sna
     t->edge_dy[k] = B * kSubpixelOne;
     t->edge_c[k] = top_left ? C : C - 1;
   }
-  if (p.empty_if_uncovered && t->max_x - t->min_x < 2 && t->max_y - t->min_y < 2) {
+  if (p.empty_if_uncovered && t->max_x - t->min_x < kEmptyTestBox &&
+      t->max_y - t->min_y < kEmptyTestBox) {
     bool any = false;  // the rasterizer's exact test (covers()) on the box's samples
     for (int py = t->min_y; py <= t->max_y && !any; ++py) {
       for (int px = t->min_x; px <= t->max_x && !any; ++px) {

@@ -70,12 +70,15 @@ struct SetupParams {
   Cull cull = Cull::CCW;
   float depth_bias = 0, slope_scale = 0;
   bool d3d10_pixel_centers = false;
-  // Solid fill: a triangle whose box is at most 2x2 pixels and covers none of their samples
-  // is Empty, found before the interpolation planes are made (meshes of pixel-sized
-  // triangles have many). Not for point and wireframe fill, whose points and edges may light
-  // pixels the solid triangle does not cover.
+  // Solid fill: a triangle whose box is at most kEmptyTestBox pixels square and covers none
+  // of their samples is Empty, found before the interpolation planes are made (meshes of
+  // pixel-sized triangles have many: on a 1M-triangle sphere at 1024x1024 one drawn triangle
+  // in eight, nearly all in boxes up to 3x3). Not for point and wireframe fill, whose points
+  // and edges may light pixels the solid triangle does not cover.
   bool empty_if_uncovered = false;
 };
+
+inline constexpr int kEmptyTestBox = 3;
 
 SetupParams make_setup_params(const RasterState& state, const Viewport& vp, Rect rect,
                               bool d3d10_pixel_centers);
@@ -88,6 +91,20 @@ struct SnappedVertex {
   int32_t x, y;
   float z, w;
 };
+
+// Twice the signed screen area of snapped vertices v[0..2] (> 0: clockwise with y down), and
+// whether setup_snapped_triangle culls a triangle of that area. Inline so that the front end
+// can drop culled triangles (half of a closed mesh, and most zero-area ones of a dense mesh)
+// before calling setup; setup uses the same two functions, so the result is the same.
+inline int64_t snapped_area2(const SnappedVertex v[3]) {
+  return int64_t{v[1].x - v[0].x} * (v[2].y - v[0].y) -
+         int64_t{v[1].y - v[0].y} * (v[2].x - v[0].x);
+}
+inline bool culled_area2(const SetupParams& p, int64_t e) {
+  if (e == 0) return true;
+  const bool front = e > 0;
+  return (front && p.cull == Cull::CW) || (!front && p.cull == Cull::CCW);
+}
 
 // Divide, viewport, snap. False when the result is not finite or outside 16.8 (which the
 // guard band prevents for any input that passed clipping; this is the last line of defence).
