@@ -45,6 +45,8 @@ class TileRasterizer {
   void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
   void finish_pending();
+  void finish_pending_mixed();
+  void finish_pending_one_triangle();
   int compact_run(int first, int end);
   uint64_t traced_merge(const MergeBatch& m, uint64_t shader_live);
 
@@ -115,33 +117,80 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   if (s_.num_quads == kBatchQuads) flush();  // else early depth rejected some: keep filling
 }
 
+// finish_pending's two ways (depth, early depth test, inputs of quads [pending_first_, end)).
+void TileRasterizer::finish_pending_mixed() {
+  const interp::Isa isa = ctx_.om.isa;
+  MixedRun run;
+  run.triangle = s_.quad_triangle;
+  run.params = s_.quad_params;
+  run.quad_x = s_.quad_x;
+  run.quad_y = s_.quad_y;
+  run.first = pending_first_;
+  run.end = s_.num_quads;
+  if (ctx_.need_z) {
+    quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
+    if (ctx_.om.early_depth) {
+      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
+      run.end = compact_run(run.first, run.end);
+      s_.num_quads = run.end;
+    }
+  }
+  run.inputs = ps_.inputs.data();
+  run.num_inputs = ps_.inputs.size();
+  run.need_barycentrics = ctx_.need_barycentrics;
+  run.out = s_.inputs.data();
+  if (run.end > run.first) interpolate_mixed(isa, run);
+}
+
+void TileRasterizer::finish_pending_one_triangle() {
+  const interp::Isa isa = ctx_.om.isa;
+  const size_t n = ps_.inputs.size();
+  const float* params = s_.quad_params[pending_first_];  // a0, d1, d2
+  QuadRun run;
+  run.triangle = s_.quad_triangle[pending_first_];
+  run.quad_x = s_.quad_x;
+  run.quad_y = s_.quad_y;
+  run.first = pending_first_;
+  run.end = s_.num_quads;
+  if (ctx_.need_z) {
+    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
+    if (ctx_.om.early_depth) {
+      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
+      run.end = compact_run(run.first, run.end);
+      s_.num_quads = run.end;
+    }
+  }
+  run.inputs = ps_.inputs.data();
+  run.num_inputs = n;
+  run.a0 = params;
+  run.d1 = params + n;
+  run.d2 = params + 2 * n;
+  run.need_barycentrics = ctx_.need_barycentrics;
+  run.out = s_.inputs.data();
+  if (run.end > run.first) interpolate_quads(isa, run);
+}
+
 // The pending quads: depth, early depth test (a quad with no lane left is dropped from the
 // batch, so it is never shaded), inputs. Testing here sees the same depth buffer as testing
 // each quad as it is made would: no batch is merged in between. So the batches hold the same
 // quads as a triangle-by-triangle walk, and each lane's values depend only on its triangle.
 void TileRasterizer::finish_pending() {
   if (pending_first_ < s_.num_quads) {
-    const interp::Isa isa = ctx_.om.isa;
-    MixedRun run;
-    run.triangle = s_.quad_triangle;
-    run.params = s_.quad_params;
-    run.quad_x = s_.quad_x;
-    run.quad_y = s_.quad_y;
-    run.first = pending_first_;
-    run.end = s_.num_quads;
-    if (ctx_.need_z) {
-      quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
-      if (ctx_.om.early_depth) {
-        early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
-        run.end = compact_run(run.first, run.end);
-        s_.num_quads = run.end;
-      }
+    // Quads of one triangle (a large triangle fills whole batches) take the per-triangle
+    // kernels, whose full-batch builds run loops of constant trip count; quads of several take
+    // the mixed kernels, which gather each quad's triangle. Both evaluate the same expressions
+    // per lane, so the choice changes no bit (RasterInterpolateMixed compares them).
+    const int first = pending_first_;
+    bool one_triangle = true;
+    for (int q = first + 1; q < s_.num_quads && one_triangle; ++q) {
+      one_triangle = s_.quad_triangle[q] == s_.quad_triangle[first] &&
+                     s_.quad_params[q] == s_.quad_params[first];
     }
-    run.inputs = ps_.inputs.data();
-    run.num_inputs = ps_.inputs.size();
-    run.need_barycentrics = ctx_.need_barycentrics;
-    run.out = s_.inputs.data();
-    if (run.end > run.first) interpolate_mixed(isa, run);
+    if (one_triangle) {
+      finish_pending_one_triangle();
+    } else {
+      finish_pending_mixed();
+    }
     pending_first_ = s_.num_quads;
   }
   // No quad is pending: t_'s inputs move to slot 0 for the quads it may still make.
