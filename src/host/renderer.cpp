@@ -244,6 +244,18 @@ bool Renderer::draw(fx::Effect& effect, const fx::TechniqueModel& technique, con
   return all_ok;
 }
 
+raster::ShadedVertices Renderer::take_vertices() {
+  if (spare_vertices_.empty()) return {};
+  raster::ShadedVertices v = std::move(spare_vertices_.back());
+  spare_vertices_.pop_back();
+  return v;
+}
+
+void Renderer::recycle_vertices(raster::ShadedVertices&& v) {
+  constexpr size_t kMaxSpare = 8;  // a frame's passes; more would only hold memory
+  if (spare_vertices_.size() < kMaxSpare) spare_vertices_.push_back(std::move(v));
+}
+
 void Renderer::draw_queued(FrameStats* stats) {
   if (queued_.empty()) return;
   std::vector<raster::DrawCall> calls;
@@ -255,6 +267,7 @@ void Renderer::draw_queued(FrameStats* stats) {
     stats->raster_ms += ms_since(t0);
     stats->raster += ds;
   }
+  for (const std::unique_ptr<QueuedDraw>& q : queued_) recycle_vertices(std::move(q->vertices));
   queued_.clear();
   queued_floats_ = 0;
 }
@@ -424,7 +437,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
   auto t1 = std::chrono::steady_clock::now();
   const scene::Mesh& mesh = *item.mesh;
   const uint32_t nv = uint32_t(mesh.vertex_count());
-  raster::ShadedVertices sv;
+  raster::ShadedVertices sv = take_vertices();
   sv.count = nv;
   int pos_first = -1;
   std::vector<std::pair<int, int>> varying_of_output;  // output entry -> (first varying, count)
@@ -439,8 +452,14 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     nvary += uint32_t(o.components);
   }
   sv.num_varyings = nvary;
-  sv.position.assign(size_t(nv) * 4, 0.0f);
-  sv.varyings.assign(size_t(nv) * nvary, 0.0f);
+  // Every element is written below (the position's four components and every varying of
+  // every vertex), so a reused buffer is only resized; without a position output it is zeroed.
+  if (pos_first >= 0) {
+    sv.position.resize(size_t(nv) * 4);
+  } else {
+    sv.position.assign(size_t(nv) * 4, 0.0f);
+  }
+  sv.varyings.resize(size_t(nv) * nvary);
   struct InputFetch {
     Stream stream;
     int component;
@@ -725,6 +744,7 @@ bool Renderer::draw_pass(fx::Effect& effect, const fx::PassModel& pass, const Dr
     stats->raster_ms += ms_since(t2);
     stats->raster += ds;
   }
+  if (!trace_) recycle_vertices(std::move(sv));  // a trace may still point into it
   return true;
 }
 

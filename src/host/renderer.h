@@ -152,6 +152,11 @@ class Renderer {
   };
   std::vector<std::unique_ptr<QueuedDraw>> queued_;
   size_t queued_floats_ = 0;  // shaded vertex floats held by queued_
+  // Shaded-vertex buffers of draws already rasterized, reused by the next draws: allocating
+  // and zero-filling them every frame (page faults and a memset) was ~3% of tiny_tris.
+  std::vector<raster::ShadedVertices> spare_vertices_;
+  raster::ShadedVertices take_vertices();
+  void recycle_vertices(raster::ShadedVertices&& v);
   bool defer_ = false;
   // Rasterizes the queued draws in one pipeline call (nothing when none is queued).
   void draw_queued(FrameStats* stats);
