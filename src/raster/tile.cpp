@@ -283,28 +283,44 @@ uint64_t TileRasterizer::traced_merge(const MergeBatch& m, uint64_t shader_live)
   return merge_batch_traced(ctx_.om, m, e, *ctx_.trace);
 }
 
+// A block is at most 8x8 pixels (cover's kBlock), so at most 4x4 quads. In a partial block the
+// coverage masks of all its quads are computed first, with the edge values in registers, and
+// only then emitted in the same order: emit is a call that may write anything through s_, so
+// edge tests interleaved with it reloaded the triangle's edges and spilled the running values
+// at every quad.
 void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
   const TriangleSetup& t = *t_;
   const int qx0 = x0 & ~1, qy0 = y0 & ~1;
-  for (int qy = qy0; qy <= y1; qy += 2) {
-    if (full) {
+  if (full) {
+    for (int qy = qy0; qy <= y1; qy += 2)
       for (int qx = qx0; qx <= x1; qx += 2) emit(qx, qy, rect_mask(qx, qy, x0, x1, y0, y1));
-      continue;
-    }
-    int64_t e[3];
-    for (int k = 0; k < 3; ++k) e[k] = t.edge_c[k] + t.edge_dx[k] * qx0 + t.edge_dy[k] * qy;
+    return;
+  }
+  const int64_t ex0 = t.edge_dx[0], ex1 = t.edge_dx[1], ex2 = t.edge_dx[2];
+  const int64_t ey0 = t.edge_dy[0], ey1 = t.edge_dy[1], ey2 = t.edge_dy[2];
+  const int64_t exy0 = ex0 + ey0, exy1 = ex1 + ey1, exy2 = ex2 + ey2;
+  unsigned masks[16];
+  int n = 0;
+  for (int qy = qy0; qy <= y1; qy += 2) {
+    int64_t e0 = t.edge_c[0] + ex0 * qx0 + ey0 * qy;
+    int64_t e1 = t.edge_c[1] + ex1 * qx0 + ey1 * qy;
+    int64_t e2 = t.edge_c[2] + ex2 * qx0 + ey2 * qy;
     for (int qx = qx0; qx <= x1; qx += 2) {
-      const int64_t* ex = t.edge_dx;
-      const int64_t* ey = t.edge_dy;
-      int64_t c0 = e[0] | e[1] | e[2];
-      int64_t c1 = (e[0] + ex[0]) | (e[1] + ex[1]) | (e[2] + ex[2]);
-      int64_t c2 = (e[0] + ey[0]) | (e[1] + ey[1]) | (e[2] + ey[2]);
-      int64_t c3 = (e[0] + ex[0] + ey[0]) | (e[1] + ex[1] + ey[1]) | (e[2] + ex[2] + ey[2]);
-      unsigned m =
+      const int64_t c0 = e0 | e1 | e2;
+      const int64_t c1 = (e0 + ex0) | (e1 + ex1) | (e2 + ex2);
+      const int64_t c2 = (e0 + ey0) | (e1 + ey1) | (e2 + ey2);
+      const int64_t c3 = (e0 + exy0) | (e1 + exy1) | (e2 + exy2);
+      const unsigned m =
           (c0 >= 0 ? 1u : 0u) | (c1 >= 0 ? 2u : 0u) | (c2 >= 0 ? 4u : 0u) | (c3 >= 0 ? 8u : 0u);
-      m &= rect_mask(qx, qy, x0, x1, y0, y1);
+      masks[n++] = m & rect_mask(qx, qy, x0, x1, y0, y1);
+      e0 += 2 * ex0, e1 += 2 * ex1, e2 += 2 * ex2;
+    }
+  }
+  n = 0;
+  for (int qy = qy0; qy <= y1; qy += 2) {
+    for (int qx = qx0; qx <= x1; qx += 2) {
+      const unsigned m = masks[n++];
       if (m) emit(qx, qy, m);
-      for (int k = 0; k < 3; ++k) e[k] += 2 * ex[k];
     }
   }
 }
