@@ -45,18 +45,22 @@ unsigned quad_lanes(uint64_t live, int q) {
 }
 
 // Whether two quads of the batch cover the same pixel (same position, a common live lane).
+// Quads are hashed by position modulo 16 x 16 pixels; each bucket keeps the union of its
+// quads' lanes, so the exact scan runs only when a quad shares a bucket and a lane with an
+// earlier one (quads of one position from two triangles that share an edge cover disjoint
+// lanes and skip it).
 bool pixel_covered_twice(const MergeBatch& b) {
-  uint64_t seen = 0;  // positions modulo 16 x 16 pixels: a cheap filter before the exact test
+  uint8_t bucket_lanes[64] = {};
   for (int q = 0; q < b.num_quads; ++q) {
     const unsigned m = quad_lanes(b.live, q);
     if (!m) continue;
-    const uint64_t bit = uint64_t{1} << ((b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3);
-    if (seen & bit) {
+    uint8_t& lanes = bucket_lanes[(b.x[q] >> 1 & 7) | (b.y[q] >> 1 & 7) << 3];
+    if (lanes & m) {
       for (int k = 0; k < q; ++k) {
         if (b.x[k] == b.x[q] && b.y[k] == b.y[q] && (quad_lanes(b.live, k) & m)) return true;
       }
     }
-    seen |= bit;
+    lanes = static_cast<uint8_t>(lanes | m);
   }
   return false;
 }
