@@ -47,6 +47,7 @@ class TileRasterizer {
   void finish_pending();
   void finish_pending_mixed();
   void finish_pending_one_triangle();
+  void early_test_pending();
   int compact_run(int first, int end);
   uint64_t traced_merge(const MergeBatch& m, uint64_t shader_live);
 
@@ -118,6 +119,15 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
 }
 
 // finish_pending's two ways (depth, early depth test, inputs of quads [pending_first_, end)).
+// Both run the early depth test here after their depths: it drops the quads with no lane left
+// and leaves the new end in s_.num_quads.
+void TileRasterizer::early_test_pending() {
+  if (!ctx_.om.early_depth) return;
+  early_depth_test(ctx_.om.isa, ctx_.om, s_.quad_x, s_.quad_y, pending_first_, s_.num_quads, s_.zq,
+                   &s_.live);
+  s_.num_quads = compact_run(pending_first_, s_.num_quads);
+}
+
 void TileRasterizer::finish_pending_mixed() {
   const interp::Isa isa = ctx_.om.isa;
   MixedRun run;
@@ -127,18 +137,15 @@ void TileRasterizer::finish_pending_mixed() {
   run.quad_y = s_.quad_y;
   run.first = pending_first_;
   run.end = s_.num_quads;
-  if (ctx_.need_z) {
-    quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
-    if (ctx_.om.early_depth) {
-      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
-      run.end = compact_run(run.first, run.end);
-      s_.num_quads = run.end;
-    }
-  }
   run.inputs = ps_.inputs.data();
   run.num_inputs = ps_.inputs.size();
   run.need_barycentrics = ctx_.need_barycentrics;
   run.out = s_.inputs.data();
+  if (ctx_.need_z) {
+    quad_depths_mixed(isa, ctx_.om, run, s_.z, s_.zq);
+    early_test_pending();
+    run.end = s_.num_quads;
+  }
   if (run.end > run.first) interpolate_mixed(isa, run);
 }
 
@@ -152,14 +159,6 @@ void TileRasterizer::finish_pending_one_triangle() {
   run.quad_y = s_.quad_y;
   run.first = pending_first_;
   run.end = s_.num_quads;
-  if (ctx_.need_z) {
-    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
-    if (ctx_.om.early_depth) {
-      early_depth_test(isa, ctx_.om, s_.quad_x, s_.quad_y, run.first, run.end, s_.zq, &s_.live);
-      run.end = compact_run(run.first, run.end);
-      s_.num_quads = run.end;
-    }
-  }
   run.inputs = ps_.inputs.data();
   run.num_inputs = n;
   run.a0 = params;
@@ -167,6 +166,11 @@ void TileRasterizer::finish_pending_one_triangle() {
   run.d2 = params + 2 * n;
   run.need_barycentrics = ctx_.need_barycentrics;
   run.out = s_.inputs.data();
+  if (ctx_.need_z) {
+    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
+    early_test_pending();
+    run.end = s_.num_quads;
+  }
   if (run.end > run.first) interpolate_quads(isa, run);
 }
 
