@@ -47,6 +47,7 @@ std::vector<uint8_t> render(const std::string& effect_file, const std::string& m
   EXPECT_TRUE(effect) << effect.status().text;
   auto scene = fxr::load_scene(kPeers + "/scenes/" + mesh_file);
   EXPECT_TRUE(scene && !scene->empty());
+  if (!effect || !scene || scene->empty()) return {};
   fxr::RenderOptions o;
   o.width = o.height = 160;
   o.threads = 2;
@@ -59,9 +60,16 @@ std::vector<uint8_t> render(const std::string& effect_file, const std::string& m
   return r->rgba8();
 }
 
+// The peers' effects and meshes are read from ../shared; without it these tests skip, as the
+// other tests of ../shared do.
+bool have_peers() {
+  return fs::is_directory(kPeers + "/shaders/hlsl");
+}
+
 }  // namespace
 
 TEST(BenchPrecision, DoubleReferenceAgreesWithTheFloatRenderWithinOneLevel) {
+  if (!have_peers()) GTEST_SKIP() << "no peers folder at " << kPeers;
   // phong_ps on the sphere and fill's quad (4 pow, 8 normalize per pixel): the float render
   // is within one level of the double reference, at few pixels, and coverage is the same
   // (a coverage difference would be a difference of many levels against the background).
@@ -122,6 +130,7 @@ TEST(BenchError, ImageErrorGivesLevelsPerChannelAndDifferingPixels) {
 }
 
 TEST(BenchError, BenchRejectsUnknownPrecisionAndDepthFormat) {
+  if (!have_peers()) GTEST_SKIP() << "no peers folder at " << kPeers;
   const std::string peers = " --peers " + kPeers + " --size 64x64 --frames 1 --warmup 0";
   fxr_cli_test::CommandResult r =
       fxr_cli_test::run_fxr("bench --scene fill --precision half" + peers);
