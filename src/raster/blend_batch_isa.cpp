@@ -339,12 +339,21 @@ uint64_t blend_full_batch(const OutputMergerPlan& p, const MergeBatch& b, BlendS
 uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
   BlendScratch w;
   const int n = 4 * b.num_quads;
+  // merge_pixel's saturate. A full batch takes a loop of constant trip count; others read
+  // only their n lanes (a traced merge passes one-quad views into the planes, whose lanes past
+  // the quad may lie past the planes' end).
   for (int c = 0; c < 4; ++c) {
     const float* src = b.color + static_cast<size_t>(c) * kBatchLanes;
-    // Every lane (a constant trip count; the planes hold kBatchLanes, lanes past n are unused).
-    for (int l = 0; l < kBatchLanes; ++l) {  // merge_pixel's saturate
-      float v = src[l] > 0.0f ? src[l] : 0.0f;
-      w.s[c][l] = v < 1.0f ? v : 1.0f;
+    if (b.num_quads == kBatchQuads) {
+      for (int l = 0; l < kBatchLanes; ++l) {
+        float v = src[l] > 0.0f ? src[l] : 0.0f;
+        w.s[c][l] = v < 1.0f ? v : 1.0f;
+      }
+    } else {
+      for (int l = 0; l < n; ++l) {
+        float v = src[l] > 0.0f ? src[l] : 0.0f;
+        w.s[c][l] = v < 1.0f ? v : 1.0f;
+      }
     }
   }
   uint64_t live = b.live;

@@ -117,9 +117,11 @@ QuadRun single_quad(const MixedRun& run, int q) {
   r.end = q + 1;
   r.inputs = run.inputs;
   r.num_inputs = run.num_inputs;
-  r.a0 = run.params[q];
-  r.d1 = run.params[q] + run.num_inputs;
-  r.d2 = run.params[q] + 2 * run.num_inputs;
+  if (run.params) {  // the depth kernels are given no inputs
+    r.a0 = run.params[q];
+    r.d1 = run.params[q] + run.num_inputs;
+    r.d2 = run.params[q] + 2 * run.num_inputs;
+  }
   r.need_barycentrics = run.need_barycentrics;
   r.out = run.out;
   return r;

@@ -1,8 +1,7 @@
 // The output merger's direct path (compiled once per ISA, like blend_batch_isa.cpp): A8R8G8B8
 // targets with no blending, no alpha test, no stencil, no sRGB and every channel written --
-// the opaque draws of most scenes. The batch is converted to bytes in one loop of constant
-// trip count (every lane: lanes past num_quads are converted and never stored), then depth
-// tested and stored quad by quad in submission order.
+// the opaque draws of most scenes. The batch is converted to bytes in one loop (of constant
+// trip count for a full batch), then depth tested and stored quad by quad in submission order.
 //
 // The late depth test is skipped where it must repeat the early one. With early depth
 // (MergeBatch::early_tested) every live lane already passed the draw's depth function against
@@ -83,10 +82,17 @@ void store_quad(uint8_t* base, int stride, int x, int y, unsigned m, const uint3
 uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
   alignas(64) uint32_t packed[kBatchLanes];
   const float* c = b.color;
-  for (int l = 0; l < kBatchLanes; ++l) {
+  auto pack = [&](int l) {
     packed[l] = unorm8_bits(c[l]) | unorm8_bits(c[kBatchLanes + l]) << 8 |
                 unorm8_bits(c[2 * kBatchLanes + l]) << 16 |
                 unorm8_bits(c[3 * kBatchLanes + l]) << 24;
+  };
+  // A full batch converts with a constant trip count; others only their lanes (a traced merge
+  // passes one-quad views into the planes, whose lanes past the quad may lie past their end).
+  if (b.num_quads == kBatchQuads) {
+    for (int l = 0; l < kBatchLanes; ++l) pack(l);
+  } else {
+    for (int l = 0; l < 4 * b.num_quads; ++l) pack(l);
   }
   RenderTarget& rt = *p.target;
   bool late_test = p.depth_test && !b.depth_tested;
