@@ -147,13 +147,6 @@ FXR_INLINE void blend_plane(BlendOp op, const float* s, const float* fs, const f
   for (int l = lo; l < hi; ++l) out[l] = s[l];
 }
 
-// float_to_unorm8 of one value, written without branches so lane loops vectorize.
-uint32_t unorm8_bits(float x) {
-  float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
-  s = s < 1.0f ? s : 1.0f;
-  return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
-}
-
 // Bytes of the packed pixel that the colour write mask lets through (byte 0 red .. 3 alpha).
 uint32_t write_byte_mask(uint32_t write_mask) {
   uint32_t m = 0;
@@ -277,7 +270,7 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
         uint32_t px = 0;
         for (int c = 0; c < 4; ++c) {
           const float d = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
-          px |= unorm8_bits(w.s[c][l] * a + d * inv) << (8 * c);  // blend_op Add
+          px |= unorm8_lane_bits(w.s[c][l] * a + d * inv) << (8 * c);  // blend_op Add
         }
         w.packed[l] = px;
       }
@@ -308,12 +301,13 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
     for (int l = lo; l < hi; ++l) {
       w.packed[l] = uint32_t{linear_to_srgb_unorm8(out[0][l])} |
                     uint32_t{linear_to_srgb_unorm8(out[1][l])} << 8 |
-                    uint32_t{linear_to_srgb_unorm8(out[2][l])} << 16 | unorm8_bits(out[3][l]) << 24;
+                    uint32_t{linear_to_srgb_unorm8(out[2][l])} << 16 |
+                    unorm8_lane_bits(out[3][l]) << 24;
     }
   } else {
     for (int l = lo; l < hi; ++l) {
-      w.packed[l] = unorm8_bits(out[0][l]) | unorm8_bits(out[1][l]) << 8 |
-                    unorm8_bits(out[2][l]) << 16 | unorm8_bits(out[3][l]) << 24;
+      w.packed[l] = unorm8_lane_bits(out[0][l]) | unorm8_lane_bits(out[1][l]) << 8 |
+                    unorm8_lane_bits(out[2][l]) << 16 | unorm8_lane_bits(out[3][l]) << 24;
     }
   }
   const uint32_t keep = ~write_byte_mask(p.write_mask);

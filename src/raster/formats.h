@@ -20,6 +20,14 @@ inline uint8_t float_to_unorm8(float x) {
   return static_cast<uint8_t>(s * 255.0f + 0.5f);
 }
 
+// float_to_unorm8 as a 32-bit lane value, through int32 so that lane loops vectorize (the
+// per-ISA output merger kernels). Internal linkage: each ISA's build keeps its own copy.
+static inline uint32_t unorm8_lane_bits(float x) {
+  float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
+  s = s < 1.0f ? s : 1.0f;
+  return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
+}
+
 inline float unorm8_to_float(uint8_t v) { return static_cast<float>(v) / 255.0f; }
 
 // unorm8_to_float without the division, for lane loops (a division per lane and channel was a

@@ -32,13 +32,6 @@ size_t pixel_index(int width, int x, int y) {
   return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
 }
 
-// float_to_unorm8 of one channel, without branches so the lane loop vectorizes.
-uint32_t unorm8_bits(float x) {
-  float s = x > 0.0f ? x : 0.0f;  // NaN -> 0
-  s = s < 1.0f ? s : 1.0f;
-  return static_cast<uint32_t>(static_cast<int32_t>(s * 255.0f + 0.5f));
-}
-
 unsigned quad_lanes(uint64_t live, int q) {
   return static_cast<unsigned>(live >> (4 * q)) & 0xfu;
 }
@@ -83,9 +76,9 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
   alignas(64) uint32_t packed[kBatchLanes];
   const float* c = b.color;
   auto pack = [&](int l) {
-    packed[l] = unorm8_bits(c[l]) | unorm8_bits(c[kBatchLanes + l]) << 8 |
-                unorm8_bits(c[2 * kBatchLanes + l]) << 16 |
-                unorm8_bits(c[3 * kBatchLanes + l]) << 24;
+    packed[l] = unorm8_lane_bits(c[l]) | unorm8_lane_bits(c[kBatchLanes + l]) << 8 |
+                unorm8_lane_bits(c[2 * kBatchLanes + l]) << 16 |
+                unorm8_lane_bits(c[3 * kBatchLanes + l]) << 24;
   };
   // A full batch converts with a constant trip count; others only their lanes (a traced merge
   // passes one-quad views into the planes, whose lanes past the quad may lie past their end).
