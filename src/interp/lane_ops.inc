@@ -79,7 +79,17 @@ static inline float lane_round(float a) {
 static inline float lane_exp2(float x) {
   float xc = x > 128.0f ? 128.0f : x;
   xc = xc < -150.0f ? -150.0f : xc;  // NaN passes both clamps
-  float n = lane_floor(xc + 0.5f);
+  // n = floor(xc + 1/2) without lane_floor's general path: |v| <= 150.5, so v + 1.5 * 2^23 lies
+  // in [2^23, 2^24), where the spacing is 1, and rounds v to an integer whose value the sum's
+  // low bits also hold; stepping down when that overshoots gives the floor. NaN stays NaN.
+  const float v = xc + 0.5f;
+  const float big = v + 12582912.0f;
+  const float r = big - 12582912.0f;
+  const bool over = r > v;
+  float n = over ? r - 1.0f : r;
+  int32_t ni = static_cast<int32_t>(float_to_bits(big)) - 0x4B400000;
+  ni = over ? ni - 1 : ni;
+  ni = n == n ? ni : 0;  // NaN: p is NaN already; keep the scale factors defined
   float f = xc - n;
   const float c1 = 0.693147180559945f, c2 = 0.240226506959101f, c3 = 0.0555041086648216f,
               c4 = 0.00961812910762848f, c5 = 0.00133335581464284f, c6 = 0.000154035303933816f,
@@ -92,8 +102,6 @@ static inline float lane_exp2(float x) {
   p = p * f + c2;
   p = p * f + c1;
   p = p * f + 1.0f;
-  float ns = n == n ? n : 0.0f;  // NaN: p is NaN already; keep the conversion defined
-  int32_t ni = small_float_to_int(ns);
   int32_t n1 = ni >> 1, n2 = ni - n1;  // each within the normal exponent range
   float s1 = bits_to_float(static_cast<uint32_t>(n1 + 127) << 23);
   float s2 = bits_to_float(static_cast<uint32_t>(n2 + 127) << 23);
@@ -119,12 +127,14 @@ static inline float lane_log2(float x) {
   s = s * t2 + 1.0f / 3.0f;
   s = s * t2 + 1.0f;
   float r = static_cast<float>(e) + (t * s) * 2.88539008177793f;
+  // Special values by the exponent field: 0 (zero, denormal) gives -inf; all ones (inf, NaN)
+  // gives x itself; then a negative x that is not a zero is NaN (-inf included; a NaN fails
+  // x < 0 and stays x).
   const float inf = bits_to_float(0x7f800000u), nan = bits_to_float(0x7fc00000u);
-  bool zero_or_denormal = (u & 0x7f800000u) == 0;
-  r = zero_or_denormal ? -inf : r;
-  r = x == inf ? inf : r;
-  r = ((x < 0.0f) & !zero_or_denormal) ? nan : r;  // '&': no short-circuit branch
-  r = x != x ? x : r;
+  const uint32_t exponent_field = u & 0x7f800000u;
+  r = exponent_field == 0 ? -inf : r;
+  r = exponent_field == 0x7f800000u ? x : r;
+  r = ((x < 0.0f) & (exponent_field != 0)) ? nan : r;  // '&': no short-circuit branch
   return r;
 }
 

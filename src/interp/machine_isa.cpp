@@ -60,6 +60,34 @@ using OpFn = void (*)(const Program& p, const Instr& in, float* const* R, int n_
 #include "interp/op_semantics.inc"
 #undef FXR_LANE_OP
 
+// pow over the whole batch in two passes, log2 of every lane and then exp2 of every lane, with
+// the same operations (and so the same bits) as lane_pow. One fused loop per chunk carries
+// about 110 vector operations on two long dependency chains (the division, then two
+// polynomials), more than the out-of-order window overlaps across chunks; two shorter loops
+// let it overlap several chunks.
+template <int kN>
+void op_pow_two_pass(const Program&, const Instr& in, float* const* R, int n_dyn, uint64_t*,
+                     const Sampler* const*) {
+  const int n = kN ? kN : n_dyn;
+  float* d = R[in.d];
+  const float* a = R[in.a];
+  const float* b = R[in.b];
+  float lg[kMaxLanes];
+  for (int base = 0; base < n; base += kLaneChunk) {
+#pragma omp simd
+    for (int l = 0; l < kLaneChunk; ++l) lg[base + l] = b[base + l] * lane_log2(lane_abs(a[base + l]));
+  }
+  for (int base = 0; base < n; base += kLaneChunk) {
+    float t[kLaneChunk];
+#pragma omp simd
+    for (int l = 0; l < kLaneChunk; ++l) {
+      const float r = lane_exp2(lg[base + l]);
+      t[l] = b[base + l] == 0.0f ? 1.0f : r;
+    }
+    __builtin_memcpy(d + base, t, sizeof t);
+  }
+}
+
 // Lanes 4q..4q+3 are the quad's TL, TR, BL, BR pixels; each row gets its own difference (fine
 // derivatives), helpers included.
 template <int kN>
@@ -122,6 +150,7 @@ struct OpTable {
     fn[static_cast<size_t>(Op::dsy)] = op_dsy<kN>;
     fn[static_cast<size_t>(Op::kill)] = op_kill<kN>;
     fn[static_cast<size_t>(Op::tex)] = op_tex<kN>;
+    fn[static_cast<size_t>(Op::pow)] = op_pow_two_pass<kN>;
   }
 };
 template <int kN>
