@@ -75,7 +75,8 @@ void op_pow_two_pass(const Program&, const Instr& in, float* const* R, int n_dyn
   float lg[kMaxLanes];
   for (int base = 0; base < n; base += kLaneChunk) {
 #pragma omp simd
-    for (int l = 0; l < kLaneChunk; ++l) lg[base + l] = b[base + l] * lane_log2(lane_abs(a[base + l]));
+    for (int l = 0; l < kLaneChunk; ++l)
+      lg[base + l] = b[base + l] * lane_log2(lane_abs(a[base + l]));
   }
   for (int base = 0; base < n; base += kLaneChunk) {
     float t[kLaneChunk];
