@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "raster/coverage.h"
 #include "raster/interpolate.h"
 #include "raster/trace.h"
 
@@ -44,6 +45,7 @@ class TileRasterizer {
   void line(int x0, int y0, int x1, int y1);
   void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
+  void batch_full();
   void finish_pending();
   void finish_pending_mixed();
   void finish_pending_one_triangle();
@@ -101,7 +103,7 @@ void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch&
 
 // Quads are only recorded here; their depth, the early depth test and the inputs are
 // computed for all pending quads at once (finish_pending), whichever triangles made them.
-void TileRasterizer::emit(int qx, int qy, unsigned mask) {
+inline void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   const int q = s_.num_quads;
   if (!slot_taken_) {
     slot_taken_ = true;
@@ -113,7 +115,11 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   s_.quad_triangle[q] = t_;
   s_.quad_params[q] = s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
   s_.live |= uint64_t{mask} << (4 * q);
-  if (++s_.num_quads < kBatchQuads) return;
+  if (++s_.num_quads == kBatchQuads) batch_full();
+}
+
+// Out of line so that emit, called per quad, stays small enough to inline.
+[[gnu::noinline]] void TileRasterizer::batch_full() {
   finish_pending();
   if (s_.num_quads == kBatchQuads) flush();  // else early depth rejected some: keep filling
 }
@@ -298,6 +304,20 @@ void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
   if (full) {
     for (int qy = qy0; qy <= y1; qy += 2)
       for (int qx = qx0; qx <= x1; qx += 2) emit(qx, qy, rect_mask(qx, qy, x0, x1, y0, y1));
+    return;
+  }
+  if ((x1 - x0 + 1) * (y1 - y0 + 1) > 16) {
+    // A larger part of a block: every pixel's edge values at once (coverage.h); the same masks
+    // as the quad-by-quad test below, which stays for the small parts of small triangles.
+    uint8_t block_masks[16];
+    const int bx = x0 & ~7, by = y0 & ~7;
+    block_quad_masks(ctx_.om.isa, t, bx, by, x0, y0, x1, y1, block_masks);
+    unsigned nonzero = 0;  // walked by bit, so the emit loop has no data-dependent branch
+    for (int q = 0; q < 16; ++q) nonzero |= (block_masks[q] != 0 ? 1u : 0u) << q;
+    for (; nonzero; nonzero &= nonzero - 1) {
+      const int q = __builtin_ctz(nonzero);
+      emit(bx + 2 * (q & 3), by + 2 * (q >> 2), block_masks[q]);
+    }
     return;
   }
   const int64_t ex0 = t.edge_dx[0], ex1 = t.edge_dx[1], ex2 = t.edge_dx[2];
