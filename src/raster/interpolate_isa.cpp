@@ -101,12 +101,15 @@ FXR_INLINE void early_depth_test_impl(const OutputMergerPlan& om, const int* qua
   if constexpr (kFull) first = 0, end = kBatchQuads;
   const DepthStencil& ds = *om.depth_stencil;
   alignas(64) uint32_t stored[kBatchLanes];
-  for (int q = first; q < end; ++q) {  // the buffer's values of the live lanes (others 0)
+  // The buffer's values of the live lanes (others 0, or whatever is stored when the quad lies
+  // inside the buffer: a dead lane's result is masked off, and reading its two rows whole has
+  // no branch per lane).
+  for (int q = first; q < end; ++q) {
     const unsigned mask = static_cast<unsigned>(*live >> (4 * q)) & 0xfu;
     const uint32_t* row0 = ds.depth.data() +
                            static_cast<size_t>(quad_y[q]) * static_cast<size_t>(ds.width) +
                            static_cast<size_t>(quad_x[q]);
-    if (mask == 0xfu && quad_x[q] + 1 < ds.width && quad_y[q] + 1 < ds.height) {
+    if (quad_x[q] + 1 < ds.width && quad_y[q] + 1 < ds.height) {
       std::memcpy(stored + 4 * q, row0, 8);
       std::memcpy(stored + 4 * q + 2, row0 + ds.width, 8);
       continue;
