@@ -165,29 +165,48 @@ bool quad_inside(const RenderTarget& rt, const MergeBatch& b, int q) {
   return b.x[q] + 1 < rt.width && b.y[q] + 1 < rt.height;
 }
 
-// The four stored pixels of quad q (a dead lane reads as 0): two rows of two when the quad
-// lies inside the target, lane by lane at its edge.
+// The four stored pixels of quad q: two rows of two when the quad lies inside the target
+// (dead lanes read what is stored, which nothing uses), lane by lane at its edge (a dead lane
+// reads as 0). Rows whole have no branch per lane, which partial quads mispredicted.
 void load_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live, uint32_t out[4]) {
-  const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
-  if (m == 0xfu && quad_inside(rt, b, q)) {
+  if (quad_inside(rt, b, q)) {
     std::memcpy(out, lane_pixel(rt, b, q, 0), 8);
     std::memcpy(out + 2, lane_pixel(rt, b, q, 2), 8);
     return;
   }
+  const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
   for (int i = 0; i < 4; ++i) {
     out[i] = 0;
     if (m >> i & 1u) std::memcpy(&out[i], lane_pixel(rt, b, q, i), 4);
   }
 }
 
-// Stores the live lanes of quad q; returns how many.
+// Stores the live lanes of quad q; returns how many. Inside the target a partial quad rewrites
+// its two rows with the dead lanes' stored bytes merged back (the rows are this worker's:
+// tiles have even sizes, so a quad never straddles two).
 uint64_t store_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live,
                     const uint32_t px[4]) {
   const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
-  if (m == 0xfu && quad_inside(rt, b, q)) {
-    std::memcpy(lane_pixel(rt, b, q, 0), px, 8);
-    std::memcpy(lane_pixel(rt, b, q, 2), px + 2, 8);
-    return 4;
+  if (quad_inside(rt, b, q)) {
+    uint8_t* row0 = lane_pixel(rt, b, q, 0);
+    uint8_t* row1 = lane_pixel(rt, b, q, 2);
+    if (m == 0xfu) {
+      std::memcpy(row0, px, 8);
+      std::memcpy(row1, px + 2, 8);
+      return 4;
+    }
+    static constexpr uint64_t kWrite[4] = {0, 0xffffffffull, 0xffffffff00000000ull, ~0ull};
+    uint64_t old0, old1, new0, new1;
+    std::memcpy(&old0, row0, 8);
+    std::memcpy(&old1, row1, 8);
+    std::memcpy(&new0, px, 8);
+    std::memcpy(&new1, px + 2, 8);
+    const uint64_t w0 = kWrite[m & 3u], w1 = kWrite[m >> 2];
+    old0 = (new0 & w0) | (old0 & ~w0);
+    old1 = (new1 & w1) | (old1 & ~w1);
+    std::memcpy(row0, &old0, 8);
+    std::memcpy(row1, &old1, 8);
+    return static_cast<uint64_t>(__builtin_popcount(m));
   }
   uint64_t n = 0;
   for (int i = 0; i < 4; ++i) {
