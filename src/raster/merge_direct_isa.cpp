@@ -62,8 +62,8 @@ bool pixel_covered_twice(const MergeBatch& b) {
 // the unwritten lanes' stored bytes merged back: no branch per lane (partial quads are half of
 // a dense mesh's, and their lane tests mispredicted), and the rows belong to this worker's tile
 // (tiles have even sizes, so a quad never straddles two).
-void store_quad(uint8_t* base, int stride, int x, int y, unsigned m, bool inside,
-                const uint32_t* lanes) {
+[[gnu::always_inline]] inline void store_quad(uint8_t* base, int stride, int x, int y, unsigned m,
+                                              bool inside, const uint32_t* lanes) {
   uint8_t* row0 = base + pixel_index(stride, x, y) * 4;
   uint8_t* row1 = base + pixel_index(stride, x, y + 1) * 4;
   if (m == 0xfu) {  // live lanes lie inside the target, so a full quad has both rows
