@@ -64,6 +64,27 @@ void early_depth_test(interp::Isa isa, const OutputMergerPlan& om, const int* qu
   generic::early_depth_test(om, quad_x, quad_y, first, end, zq, live);
 }
 
+void depth_key_range(interp::Isa isa, const DepthStencil& ds, int x0, int y0, int x1, int y1,
+                     uint32_t* lo, uint32_t* hi) {
+  switch (isa) {
+    case interp::Isa::Scalar:
+      depth_key_range_scalar(ds, x0, y0, x1, y1, lo, hi);
+      return;
+    case interp::Isa::Sse4:
+      sse4::depth_key_range(ds, x0, y0, x1, y1, lo, hi);
+      return;
+    case interp::Isa::Avx2:
+      avx2::depth_key_range(ds, x0, y0, x1, y1, lo, hi);
+      return;
+    case interp::Isa::Avx512:
+      avx512::depth_key_range(ds, x0, y0, x1, y1, lo, hi);
+      return;
+    case interp::Isa::Generic:
+      break;
+  }
+  generic::depth_key_range(ds, x0, y0, x1, y1, lo, hi);
+}
+
 void interpolate_mixed(interp::Isa isa, const MixedRun& run) {
   switch (isa) {
     case interp::Isa::Scalar:
@@ -167,6 +188,23 @@ void early_depth_test_scalar(const OutputMergerPlan& om, const int* quad_x, cons
     const unsigned pass = om.depth_quad(rows, zq + 4 * q, mask, false);
     *live &= ~(uint64_t{mask & ~pass} << (4 * q));
   }
+}
+
+void depth_key_range_scalar(const DepthStencil& ds, int x0, int y0, int x1, int y1, uint32_t* lo,
+                            uint32_t* hi) {
+  const bool d32f = ds.format == DepthFormat::D32F;
+  uint32_t min_key = ~uint32_t{0}, max_key = 0;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const uint32_t k = depth_order_key(
+          ds.depth[static_cast<size_t>(y) * static_cast<size_t>(ds.width) + static_cast<size_t>(x)],
+          d32f);
+      min_key = k < min_key ? k : min_key;
+      max_key = k > max_key ? k : max_key;
+    }
+  }
+  *lo = min_key;
+  *hi = max_key;
 }
 
 void interpolate_quads_scalar(const QuadRun& run) {

@@ -51,6 +51,21 @@ void early_depth_test(interp::Isa isa, const OutputMergerPlan& om, const int* qu
 void early_depth_test_scalar(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,
                              int first, int end, const uint32_t* zq, uint64_t* live);
 
+// The range of the depth buffer over pixels [x0, x1] x [y0, y1] (inclusive, inside the buffer)
+// as order keys: *lo and *hi are the least and greatest depth_order_key of the stored values.
+// Keys are unsigned integers in the order of the values (an exact, associative reduction, so
+// every build gives the same bits), and NaNs of D32F fall outside [key(-inf), key(+inf)].
+inline uint32_t depth_order_key(uint32_t stored, bool d32f) {
+  // D24: the integer itself. D32F: sign-magnitude to offset binary (negatives reversed), so
+  // -0 orders just below +0 and a NaN outside the infinities.
+  const uint32_t flip = static_cast<uint32_t>(static_cast<int32_t>(stored) >> 31) | 0x80000000u;
+  return d32f ? stored ^ flip : stored;
+}
+void depth_key_range(interp::Isa isa, const DepthStencil& ds, int x0, int y0, int x1, int y1,
+                     uint32_t* lo, uint32_t* hi);
+void depth_key_range_scalar(const DepthStencil& ds, int x0, int y0, int x1, int y1, uint32_t* lo,
+                            uint32_t* hi);
+
 // Quads of several triangles (a dense mesh's triangles make a quad or two each): quad q has
 // its own triangle and inputs. The same per-lane values as a QuadRun of each quad alone; the
 // *_scalar twins are exactly that, the ISA builds spread every triangle's planes over its
@@ -82,6 +97,8 @@ void quad_depths_mixed_scalar(const OutputMergerPlan& om, const MixedRun& run, f
   void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z, uint32_t* zq); \
   void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* quad_y,          \
                         int first, int end, const uint32_t* zq, uint64_t* live);                   \
+  void depth_key_range(const DepthStencil& ds, int x0, int y0, int x1, int y1, uint32_t* lo,       \
+                       uint32_t* hi);                                                              \
   }
 FXR_DECLARE_ISA(generic)
 FXR_DECLARE_ISA(sse4)

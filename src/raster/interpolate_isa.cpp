@@ -304,6 +304,41 @@ void early_depth_test(const OutputMergerPlan& om, const int* quad_x, const int* 
   }
 }
 
+// Per-lane minima and maxima over each row (the loop vectorizes: integer min and max are exact
+// and associative, so the order does not matter), then over the lanes.
+void depth_key_range(const DepthStencil& ds, int x0, int y0, int x1, int y1, uint32_t* lo,
+                     uint32_t* hi) {
+  const bool d32f = ds.format == DepthFormat::D32F;
+  constexpr int kW = 16;
+  uint32_t mn[kW], mx[kW];
+  for (int i = 0; i < kW; ++i) mn[i] = ~uint32_t{0}, mx[i] = 0;
+  const int n = x1 - x0 + 1;
+  for (int y = y0; y <= y1; ++y) {
+    const uint32_t* row = ds.depth.data() + static_cast<size_t>(y) * static_cast<size_t>(ds.width) +
+                          static_cast<size_t>(x0);
+    int x = 0;
+    for (; x + kW <= n; x += kW) {
+      for (int i = 0; i < kW; ++i) {
+        const uint32_t k = depth_order_key(row[x + i], d32f);
+        mn[i] = k < mn[i] ? k : mn[i];
+        mx[i] = k > mx[i] ? k : mx[i];
+      }
+    }
+    for (; x < n; ++x) {
+      const uint32_t k = depth_order_key(row[x], d32f);
+      mn[0] = k < mn[0] ? k : mn[0];
+      mx[0] = k > mx[0] ? k : mx[0];
+    }
+  }
+  uint32_t min_key = mn[0], max_key = mx[0];
+  for (int i = 1; i < kW; ++i) {
+    min_key = mn[i] < min_key ? mn[i] : min_key;
+    max_key = mx[i] > max_key ? mx[i] : max_key;
+  }
+  *lo = min_key;
+  *hi = max_key;
+}
+
 void interpolate_quads(const QuadRun& run) {
   if (run.first == 0 && run.end == kBatchQuads) {
     interpolate_quads_impl<true>(run);

@@ -146,6 +146,7 @@ void Pipeline::bin_draw(const DrawCall& call, const TileGrid& grid, DrawStats* s
     ctx.need_barycentrics = ctx.need_barycentrics || in.source == InputSource::Varying;
   }
   ctx.need_z = ctx.om.depth_test && !call.pixel_shader->writes_depth;
+  ctx.shortcuts = config_.raster_shortcuts;
   d.num_chunks = num_chunks;
   s.max_inputs = std::max(s.max_inputs, call.pixel_shader->inputs.size());
   s.max_targets = std::max(s.max_targets, call.pixel_shader->num_targets);

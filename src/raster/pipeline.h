@@ -114,11 +114,17 @@ struct PipelineConfig {
   int tile_size = 64;    // pixels, a positive multiple of 8
   bool d3d10_pixel_centers = false;  // sample at (i + 0.5, j + 0.5) instead of (i, j)
   interp::Isa isa = interp::best_isa();  // the raster kernels' build (same bits on every one)
+  // The tile rasterizer's shortcuts (trivial depth accept, whole blocks): false only for the
+  // tests that compare them with the plain paths (the same bits either way).
+  bool raster_shortcuts = true;
 };
 
 struct DrawStats {
   uint64_t triangles_in = 0, triangles_clipped = 0, triangles_culled = 0, triangles_drawn = 0;
   uint64_t quads_shaded = 0, pixels_written = 0;
+  // Quads whose early depth test the tile rasterizer skipped because their triangle passes it
+  // everywhere (tile.cpp, trivially_passes); they are shaded and merged as if tested.
+  uint64_t quads_depth_trivial = 0;
   // Sums of draws (the pipeline's chunks and workers, the host's passes).
   DrawStats& operator+=(const DrawStats& s) {
     triangles_in += s.triangles_in;
@@ -127,6 +133,7 @@ struct DrawStats {
     triangles_drawn += s.triangles_drawn;
     quads_shaded += s.quads_shaded;
     pixels_written += s.pixels_written;
+    quads_depth_trivial += s.quads_depth_trivial;
     return *this;
   }
 };

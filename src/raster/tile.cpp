@@ -1,6 +1,8 @@
 #include "raster/tile.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 
 #include "raster/interpolate.h"
 #include "raster/trace.h"
@@ -33,7 +35,18 @@ unsigned rect_mask(int qx, int qy, int x0, int x1, int y0, int y1) {
 class TileRasterizer {
  public:
   TileRasterizer(const TileContext& ctx, unsigned worker, TileScratch* s)
-      : ctx_(ctx), ps_(*ctx.call->pixel_shader), worker_(worker), s_(*s) {}
+      : ctx_(ctx), ps_(*ctx.call->pixel_shader), worker_(worker), s_(*s) {
+    const OutputMergerPlan& om = ctx.om;
+    const Cmp f = om.depth_func;
+    // Trivial accept needs a buffer that stays as it is for the whole draw on this tile (no
+    // depth write) and a depth function that an upper or lower bound decides.
+    hiz_ = ctx.shortcuts && ctx.need_z && om.early_depth && !om.depth_write &&
+           (f == Cmp::Less || f == Cmp::LessEqual || f == Cmp::Greater || f == Cmp::GreaterEqual);
+    // The merge of the direct and batched paths reads neither z nor zq of early tested lanes
+    // when depth is not written (MergeBatch::depth_tested); merge_batch_scalar's merge_pixel
+    // tests again with z, so there the depths are still computed.
+    skip_z_ = hiz_ && (om.direct || om.batched);
+  }
 
   void triangle(const TriangleSetup& t, const TriangleBatch& batch, const Rect& tile);
   void flush();
@@ -44,6 +57,8 @@ class TileRasterizer {
   void line(int x0, int y0, int x1, int y1);
   void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
+  void emit_block(int qx0, int qy0);
+  bool trivially_passes(const TriangleSetup& t, int x0, int y0, int x1, int y1);
   void finish_pending();
   void finish_pending_mixed();
   void finish_pending_one_triangle();
@@ -60,6 +75,16 @@ class TileRasterizer {
   int slots_used_ = 0;       // parameter slots of their triangles
   int slot_ = 0;             // t_'s slot
   bool slot_taken_ = false;  // t_ has a pending quad (so slot_ is among the used ones)
+  bool hiz_ = false;         // trivial depth accept applies to the draw (see trivially_passes)
+  bool skip_z_ = false;      // and quads so accepted need no depths
+  // t_ when every pixel of it passes the early depth test (trivially_passes), else null: a run
+  // of its quads alone skips the test (and with skip_z_ the depths).
+  const TriangleSetup* trivial_ = nullptr;
+  // The depth buffer's key range over one rectangle (depth_key_range), valid for the whole
+  // draw on this tile since hiz_ means nothing writes depth meanwhile.
+  bool range_valid_ = false;
+  int range_x0_ = 0, range_y0_ = 0, range_x1_ = 0, range_y1_ = 0;
+  uint32_t range_lo_ = 0, range_hi_ = 0;
 };
 
 void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch& batch) {
@@ -118,6 +143,124 @@ void TileRasterizer::emit(int qx, int qy, unsigned mask) {
   if (s_.num_quads == kBatchQuads) flush();  // else early depth rejected some: keep filling
 }
 
+// 16 emit calls of a whole aligned 8x8 block on an empty batch, in one go: the same quads in
+// the same order (rows of four quads, top to bottom), all lanes covered; the 16th emit's
+// finish_pending and flush follow.
+void TileRasterizer::emit_block(int qx0, int qy0) {
+  if (!slot_taken_) {
+    slot_taken_ = true;
+    ++slots_used_;
+  }
+  const float* params = s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
+  const TriangleSetup* t = t_;
+  const bool front = t->front;
+  for (int q = 0; q < kBatchQuads; ++q) {
+    s_.quad_x[q] = qx0 + 2 * (q & 3);
+    s_.quad_y[q] = qy0 + 2 * (q >> 2);
+    s_.quad_front[q] = front;
+    s_.quad_triangle[q] = t;
+    s_.quad_params[q] = params;
+  }
+  s_.live = ~uint64_t{0};
+  s_.num_quads = kBatchQuads;
+  finish_pending();
+  if (s_.num_quads == kBatchQuads) flush();
+}
+
+// Whether every pixel of t in [x0, x1] x [y0, y1] (inside the tile) passes the early depth
+// test against the buffer as it is now, which with hiz_ (no depth write) it stays for the draw.
+//
+// Exactness. A lane's depth is z = ((z0 + l1 dz1) + l2 dz2) + offset in float, with
+// l1 = l1x dx + l1y dy, l2 = l2x dx + l2y dy and dx, dy integers (exact in float when
+// |dx|, |dy| <= 2^24, checked). Each of the six float operations of a term rounds by a factor
+// (1 + d), |d| <= 2^-24, so the computed z differs from the exact real value of the same
+// expression by at most g S, g = 6 2^-24 / (1 - 6 2^-24) < 2^-21, S = |z0| + |dz1| (|l1x dx| +
+// |l1y dy|) + |dz2| (|l2x dx| + |l2y dy|) + |offset|, plus underflow: each product's absolute
+// error <= 2^-149, amplified at most by 2 (1 + |dz1| + |dz2|). Inputs are checked finite and
+// the sums kept <= 2^100, so nothing overflows and z is never NaN. The exact value is affine in
+// (dx, dy) and S convex, so exact +- (2^-20 S + 2^-120 (1 + |dz1| + |dz2|)) evaluated at the
+// region's corners (in double, whose own rounding is far below the margin) bounds every lane's
+// z. The bound rounded outward to float, clamped and quantized by the same monotonic
+// expressions as store_depths bounds every lane's zq; it is compared with the least (or
+// greatest) stored value of the region. A NaN in a D32F buffer fails every test: not trivial.
+bool TileRasterizer::trivially_passes(const TriangleSetup& t, int x0, int y0, int x1, int y1) {
+  const OutputMergerPlan& om = ctx_.om;
+  const DepthStencil& ds = *om.depth_stencil;
+  if (x0 < 0 || y0 < 0 || x1 >= ds.width || y1 >= ds.height) return false;
+  const float in[] = {t.z0, t.dz1, t.dz2, t.depth_offset, t.l1x, t.l1y, t.l2x, t.l2y};
+  for (const float v : in) {
+    if (!std::isfinite(v)) return false;
+  }
+  constexpr double kBig = 0x1p100, kMaxD = 0x1p24;
+  const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2, offset = t.depth_offset;
+  const double l1x = t.l1x, l1y = t.l1y, l2x = t.l2x, l2y = t.l2y;
+  const double tiny = 0x1p-120 * (1.0 + std::fabs(dz1) + std::fabs(dz2));
+  double zmax = -HUGE_VAL, zmin = HUGE_VAL;
+  for (int c = 0; c < 4; ++c) {
+    const double dx = static_cast<double>(int64_t{c & 1 ? x1 : x0} * kSubpixelOne - t.x0);
+    const double dy = static_cast<double>(int64_t{c & 2 ? y1 : y0} * kSubpixelOne - t.y0);
+    if (std::fabs(dx) > kMaxD || std::fabs(dy) > kMaxD) return false;
+    const double a1 = std::fabs(l1x * dx) + std::fabs(l1y * dy);
+    const double a2 = std::fabs(l2x * dx) + std::fabs(l2y * dy);
+    const double s = std::fabs(z0) + std::fabs(dz1) * a1 + std::fabs(dz2) * a2 + std::fabs(offset);
+    if (!(a1 <= kBig && a2 <= kBig && s <= kBig)) return false;
+    const double exact =
+        ((z0 + (l1x * dx + l1y * dy) * dz1) + (l2x * dx + l2y * dy) * dz2) + offset;
+    const double err = 0x1p-20 * s + tiny;
+    zmax = std::max(zmax, exact + err);
+    zmin = std::min(zmin, exact - err);
+  }
+  float hi = static_cast<float>(zmax), lo = static_cast<float>(zmin);
+  if (static_cast<double>(hi) < zmax) hi = std::nextafter(hi, HUGE_VALF);
+  if (static_cast<double>(lo) > zmin) lo = std::nextafter(lo, -HUGE_VALF);
+  const float zs[4] = {hi, lo, hi, lo};
+  uint32_t zq[4];
+  stored_depth4(om, zs, zq);  // store_depths' expressions (the tests compare the two)
+  if (!(range_valid_ && range_x0_ == x0 && range_y0_ == y0 && range_x1_ == x1 && range_y1_ == y1)) {
+    depth_key_range(om.isa, ds, x0, y0, x1, y1, &range_lo_, &range_hi_);
+    range_valid_ = true;
+    range_x0_ = x0, range_y0_ = y0, range_x1_ = x1, range_y1_ = y1;
+  }
+  const bool d32f = ds.format == DepthFormat::D32F;
+  if (d32f) {
+    // No NaN stored: every key within the infinities'. Then the float order of the values is
+    // the keys' order (up to -0 = +0, which the float compares below handle).
+    if (range_lo_ < depth_order_key(0xff800000u, true) ||
+        range_hi_ > depth_order_key(0x7f800000u, true)) {
+      return false;
+    }
+    auto value = [](uint32_t key) {  // depth_order_key inverted
+      return std::bit_cast<float>(key & 0x80000000u ? key ^ 0x80000000u : ~key);
+    };
+    const float zhi = std::bit_cast<float>(zq[0]), zlo = std::bit_cast<float>(zq[1]);
+    const float smin = value(range_lo_), smax = value(range_hi_);
+    switch (om.depth_func) {
+      case Cmp::Less:
+        return zhi < smin;
+      case Cmp::LessEqual:
+        return zhi <= smin;
+      case Cmp::Greater:
+        return zlo > smax;
+      case Cmp::GreaterEqual:
+        return zlo >= smax;
+      default:
+        return false;
+    }
+  }
+  switch (om.depth_func) {  // D24: integers, compared as the early test compares them
+    case Cmp::Less:
+      return zq[0] < range_lo_;
+    case Cmp::LessEqual:
+      return zq[0] <= range_lo_;
+    case Cmp::Greater:
+      return zq[1] > range_hi_;
+    case Cmp::GreaterEqual:
+      return zq[1] >= range_hi_;
+    default:
+      return false;
+  }
+}
+
 // finish_pending's two ways (depth, early depth test, inputs of quads [pending_first_, end)).
 // Both run the early depth test here after their depths: it drops the quads with no lane left
 // and leaves the new end in s_.num_quads.
@@ -167,8 +310,14 @@ void TileRasterizer::finish_pending_one_triangle() {
   run.need_barycentrics = ctx_.need_barycentrics;
   run.out = s_.inputs.data();
   if (ctx_.need_z) {
-    quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
-    early_test_pending();
+    // A trivially passing triangle (trivially_passes): the test would keep every lane.
+    const bool trivial = run.triangle == trivial_;
+    if (!(trivial && skip_z_)) quad_depths(isa, ctx_.om, run, s_.z, s_.zq);
+    if (trivial) {
+      s_.stats.quads_depth_trivial += static_cast<uint64_t>(run.end - run.first);
+    } else {
+      early_test_pending();
+    }
     run.end = s_.num_quads;
   }
   if (run.end > run.first) interpolate_quads(isa, run);
@@ -295,6 +444,11 @@ uint64_t TileRasterizer::traced_merge(const MergeBatch& m, uint64_t shader_live)
 void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
   const TriangleSetup& t = *t_;
   const int qx0 = x0 & ~1, qy0 = y0 & ~1;
+  if (full && s_.num_quads == 0 && ctx_.shortcuts && (x0 & 7) == 0 && (y0 & 7) == 0 &&
+      x1 == x0 + 7 && y1 == y0 + 7) {
+    emit_block(x0, y0);
+    return;
+  }
   if (full) {
     for (int qy = qy0; qy <= y1; qy += 2)
       for (int qx = qx0; qx <= x1; qx += 2) emit(qx, qy, rect_mask(qx, qy, x0, x1, y0, y1));
@@ -371,6 +525,13 @@ void TileRasterizer::triangle(const TriangleSetup& t, const TriangleBatch& batch
   const int y0 = std::max(t.min_y, tile.top), y1 = std::min(t.max_y, tile.bottom - 1);
   if (x0 > x1 || y0 > y1) return;
   begin_triangle(t, batch);
+  // Large triangles only: the bound costs a few dozen operations and a scan of the region.
+  constexpr int kMinTrivialPixels = 256;
+  trivial_ = hiz_ && t.kind == PrimitiveKind::Triangle &&
+                     (x1 - x0 + 1) * (y1 - y0 + 1) >= kMinTrivialPixels &&
+                     trivially_passes(t, x0, y0, x1, y1)
+                 ? &t
+                 : nullptr;
   if (t.kind == PrimitiveKind::Point) {
     emit(x0 & ~1, y0 & ~1, 1u << ((x0 & 1) + 2 * (y0 & 1)));
   } else if (t.kind == PrimitiveKind::Line) {

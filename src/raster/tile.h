@@ -28,6 +28,7 @@ struct TileContext {
   size_t num_chunks = 0;
   bool need_barycentrics = false;  // some input is a perspective-interpolated varying
   bool need_z = false;             // interpolated depth is tested or written
+  bool shortcuts = true;           // PipelineConfig::raster_shortcuts
   PipelineTrace* trace = nullptr;  // the draw's (trace.h)
 };
 
