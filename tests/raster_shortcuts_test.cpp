@@ -14,6 +14,7 @@
 #include <iterator>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "raster/interpolate.h"
@@ -164,6 +165,16 @@ Frame draw_scene(uint32_t seed, bool shortcuts, interp::Isa isa, int tile) {
   const Cmp funcs[] = {Cmp::Less,  Cmp::LessEqual, Cmp::Greater, Cmp::GreaterEqual,
                        Cmp::Equal, Cmp::NotEqual,  Cmp::Always,  Cmp::Never};
   const int layers = 2 + static_cast<int>(rng() % 6);
+  // Drawn one by one, or submitted together: one tile pass, whose draws share the cached
+  // depth range until one writes depth.
+  const bool together = rng() % 2 == 0;
+  std::vector<Mesh> meshes;
+  std::vector<std::vector<uint32_t>> indices;
+  std::vector<RasterState> states;
+  meshes.reserve(static_cast<size_t>(layers));
+  indices.reserve(static_cast<size_t>(layers));
+  states.reserve(static_cast<size_t>(layers));
+  std::vector<DrawCall> calls;
   float z = rng() % 2 ? 0.95f : 0.05f;
   const float step = rng() % 2 ? -0.1f : 0.1f;
   for (int i = 0; i < layers; ++i, z += step) {
@@ -179,7 +190,7 @@ Frame draw_scene(uint32_t seed, bool shortcuts, interp::Isa isa, int tile) {
       const float end = rng() % 2 ? 1.0f + 0.5f * unit(rng) : -0.5f * unit(rng);
       for (float& v : zs) v = end;
     }
-    Mesh m(3);
+    Mesh& m = meshes.emplace_back(3);
     const float W = static_cast<float>(w), H = static_cast<float>(h);
     const float grow = rng() % 2 ? 0.0f : 20.0f * unit(rng);
     const float cw = rng() % 3 == 0 ? 0.5f + 2.0f * unit(rng) : 1.0f;
@@ -187,8 +198,8 @@ Frame draw_scene(uint32_t seed, bool shortcuts, interp::Isa isa, int tile) {
     m.screen(W + grow, -grow, zs[1], W, H, {0.9f, 0.3f, 0.6f});
     m.screen(-grow, H + grow, zs[2], W, H, {0.2f, 0.8f, 0.4f}, cw);
     m.screen(W + grow, H + grow, zs[3], W, H, {0.7f, 0.6f, 0.3f});
-    const std::vector<uint32_t> idx =
-        rng() % 4 == 0 ? std::vector<uint32_t>{0, 1, 2} : std::vector<uint32_t>{0, 1, 2, 2, 1, 3};
+    const std::vector<uint32_t>& idx = indices.emplace_back(
+        rng() % 4 == 0 ? std::vector<uint32_t>{0, 1, 2} : std::vector<uint32_t>{0, 1, 2, 2, 1, 3});
     sc.state.z_enable = rng() % 8 != 0;
     sc.state.z_write_enable = rng() % 2 == 0;
     sc.state.z_func = rng() % 3 ? funcs[rng() % 4] : funcs[rng() % std::size(funcs)];
@@ -197,8 +208,16 @@ Frame draw_scene(uint32_t seed, bool shortcuts, interp::Isa isa, int tile) {
     sc.state.dest_blend = Blend::InvSrcAlpha;
     sc.state.depth_bias = rng() % 4 == 0 ? 0.01f * (unit(rng) - 0.5f) : 0.0f;
     sc.state.slope_scale_depth_bias = rng() % 4 == 0 ? unit(rng) : 0.0f;
-    f.stats += sc.draw(pipe, m, ps, Topology::TriangleList, &idx);
+    if (together) {
+      states.push_back(sc.state);
+      DrawCall c = sc.call(m, ps, Topology::TriangleList, &idx);
+      c.state = &states.back();
+      calls.push_back(c);
+    } else {
+      f.stats += sc.draw(pipe, m, ps, Topology::TriangleList, &idx);
+    }
   }
+  if (together) f.stats += pipe.draw(std::span<const DrawCall>(calls));
   if (cf == ColorFormat::A8R8G8B8) {
     f.color = sc.rt.unorm8;
   } else {

@@ -21,6 +21,7 @@ void TileScratch::prepare(size_t n, int num_targets) {
   num_quads = 0;
   live = 0;
   stats = DrawStats{};
+  depth_range = DepthRange{};
 }
 
 namespace {
@@ -80,11 +81,6 @@ class TileRasterizer {
   // t_ when every pixel of it passes the early depth test (trivially_passes), else null: a run
   // of its quads alone skips the test (and with skip_z_ the depths).
   const TriangleSetup* trivial_ = nullptr;
-  // The depth buffer's key range over one rectangle (depth_key_range), valid for the whole
-  // draw on this tile since hiz_ means nothing writes depth meanwhile.
-  bool range_valid_ = false;
-  int range_x0_ = 0, range_y0_ = 0, range_x1_ = 0, range_y1_ = 0;
-  uint32_t range_lo_ = 0, range_hi_ = 0;
 };
 
 void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch& batch) {
@@ -216,24 +212,26 @@ bool TileRasterizer::trivially_passes(const TriangleSetup& t, int x0, int y0, in
   const float zs[4] = {hi, lo, hi, lo};
   uint32_t zq[4];
   stored_depth4(om, zs, zq);  // store_depths' expressions (the tests compare the two)
-  if (!(range_valid_ && range_x0_ == x0 && range_y0_ == y0 && range_x1_ == x1 && range_y1_ == y1)) {
-    depth_key_range(om.isa, ds, x0, y0, x1, y1, &range_lo_, &range_hi_);
-    range_valid_ = true;
-    range_x0_ = x0, range_y0_ = y0, range_x1_ = x1, range_y1_ = y1;
+  TileScratch::DepthRange& r = s_.depth_range;
+  if (!(r.ds == &ds && r.x0 == x0 && r.y0 == y0 && r.x1 == x1 && r.y1 == y1)) {
+    depth_key_range(om.isa, ds, x0, y0, x1, y1, &r.lo, &r.hi);
+    r.ds = &ds;
+    r.x0 = x0, r.y0 = y0, r.x1 = x1, r.y1 = y1;
   }
+  const uint32_t range_lo = r.lo, range_hi = r.hi;
   const bool d32f = ds.format == DepthFormat::D32F;
   if (d32f) {
     // No NaN stored: every key within the infinities'. Then the float order of the values is
     // the keys' order (up to -0 = +0, which the float compares below handle).
-    if (range_lo_ < depth_order_key(0xff800000u, true) ||
-        range_hi_ > depth_order_key(0x7f800000u, true)) {
+    if (range_lo < depth_order_key(0xff800000u, true) ||
+        range_hi > depth_order_key(0x7f800000u, true)) {
       return false;
     }
     auto value = [](uint32_t key) {  // depth_order_key inverted
       return std::bit_cast<float>(key & 0x80000000u ? key ^ 0x80000000u : ~key);
     };
     const float zhi = std::bit_cast<float>(zq[0]), zlo = std::bit_cast<float>(zq[1]);
-    const float smin = value(range_lo_), smax = value(range_hi_);
+    const float smin = value(range_lo), smax = value(range_hi);
     switch (om.depth_func) {
       case Cmp::Less:
         return zhi < smin;
@@ -249,13 +247,13 @@ bool TileRasterizer::trivially_passes(const TriangleSetup& t, int x0, int y0, in
   }
   switch (om.depth_func) {  // D24: integers, compared as the early test compares them
     case Cmp::Less:
-      return zq[0] < range_lo_;
+      return zq[0] < range_lo;
     case Cmp::LessEqual:
-      return zq[0] <= range_lo_;
+      return zq[0] <= range_lo;
     case Cmp::Greater:
-      return zq[1] > range_hi_;
+      return zq[1] > range_hi;
     case Cmp::GreaterEqual:
-      return zq[1] >= range_hi_;
+      return zq[1] >= range_hi;
     default:
       return false;
   }
@@ -610,6 +608,8 @@ bool rasterize_tile(const TileContext& ctx, int tile, unsigned worker, TileScrat
     }
   }
   r.flush();
+  // The buffer may have changed: the next draw of the tile pass scans it again.
+  if (ctx.om.depth_write) scratch->depth_range.ds = nullptr;
   return true;
 }
 

@@ -52,6 +52,14 @@ struct alignas(64) TileScratch {
   std::vector<float> params;
   const float* quad_params[kBatchQuads];
   DrawStats stats;
+  // The depth buffer's key range over one rectangle of the tile (depth_key_range), for the
+  // trivial depth accept (tile.cpp). Valid while ds is set: within one tile pass (prepare
+  // resets it) until a draw writes depth, so the draws of a pass that write none scan once.
+  struct DepthRange {
+    const DepthStencil* ds = nullptr;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    uint32_t lo = 0, hi = 0;
+  } depth_range;
 
   void prepare(const PixelShader& ps);
   // Sized for any pixel shader with at most `num_inputs` inputs and `num_targets` targets
