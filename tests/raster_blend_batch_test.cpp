@@ -126,6 +126,7 @@ void check_random_batches(uint32_t seed, bool full, int width, int height, int i
     }
     batch.x = xs, batch.y = ys, batch.front = front, batch.live = live;
     batch.color = color, batch.z = z;
+    batch.distinct = full && iter % 3 != 0;  // the positions are distinct: may say so
 
     OutputMergerPlan pb = p;
     pb.target = &b.rt, pb.depth_stencil = &b.ds;

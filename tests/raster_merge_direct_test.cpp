@@ -85,6 +85,10 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
     batch.x = xs, batch.y = ys, batch.front = front, batch.live = live;
     batch.color = color, batch.z = z, batch.zq = zq;
     batch.early_tested = early;
+    bool distinct = true;  // no repeated position: every other such batch says so
+    for (int q = 0; q < batch.num_quads; ++q)
+      for (int k = 0; k < q; ++k) distinct = distinct && (xs[k] != xs[q] || ys[k] != ys[q]);
+    batch.distinct = distinct && (iter / 3) % 2 == 0;
     if (early) {
       bool twice = false;
       for (int q = 0; q < batch.num_quads; ++q)

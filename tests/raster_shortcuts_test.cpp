@@ -198,8 +198,13 @@ Frame draw_scene(uint32_t seed, bool shortcuts, interp::Isa isa, int tile) {
     m.screen(W + grow, -grow, zs[1], W, H, {0.9f, 0.3f, 0.6f});
     m.screen(-grow, H + grow, zs[2], W, H, {0.2f, 0.8f, 0.4f}, cw);
     m.screen(W + grow, H + grow, zs[3], W, H, {0.7f, 0.6f, 0.3f});
-    const std::vector<uint32_t>& idx = indices.emplace_back(
-        rng() % 4 == 0 ? std::vector<uint32_t>{0, 1, 2} : std::vector<uint32_t>{0, 1, 2, 2, 1, 3});
+    // Half the layer, the whole layer, or the whole layer plus a triangle over both halves
+    // (quads of two triangles at one position in a batch).
+    const int shape = static_cast<int>(rng() % 6);
+    const std::vector<uint32_t>& idx =
+        indices.emplace_back(shape == 0   ? std::vector<uint32_t>{0, 1, 2}
+                             : shape == 1 ? std::vector<uint32_t>{0, 1, 2, 2, 1, 3, 0, 1, 3}
+                                          : std::vector<uint32_t>{0, 1, 2, 2, 1, 3});
     sc.state.z_enable = rng() % 8 != 0;
     sc.state.z_write_enable = rng() % 2 == 0;
     sc.state.z_func = rng() % 3 ? funcs[rng() % 4] : funcs[rng() % std::size(funcs)];

@@ -360,7 +360,11 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
     }
   }
 
-  if (live == ~uint64_t{0} && b.num_quads == kBatchQuads) {  // every lane of 16 quads
+  if (live == ~uint64_t{0} && b.num_quads == kBatchQuads && b.distinct) {
+    bool inside = true;
+    for (int q = 0; q < kBatchQuads; ++q) inside = inside && quad_inside(*p.target, b, q);
+    if (inside) return blend_full_batch(p, b, w);
+  } else if (live == ~uint64_t{0} && b.num_quads == kBatchQuads) {  // every lane of 16 quads
     bool distinct_inside = true;
     uint64_t seen = 0;  // as below: positions modulo 16 x 16 pixels, then the exact check
     for (int q = 0; q < kBatchQuads && distinct_inside; ++q) {
@@ -374,6 +378,7 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
     }
     if (distinct_inside) return blend_full_batch(p, b, w);
   }
+  if (b.distinct) return blend_run(p, b, live, 0, b.num_quads, w);
   uint64_t written = 0;
   int start = 0;
   uint64_t seen = 0;  // quads of the run by position modulo 16 x 16 pixels: a cheap filter

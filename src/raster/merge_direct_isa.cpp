@@ -89,8 +89,8 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
   }
   RenderTarget& rt = *p.target;
   bool late_test = p.depth_test && !b.depth_tested;
-  const bool write_only =
-      late_test && p.depth_write && b.early_tested && b.zq && !pixel_covered_twice(b);
+  const bool write_only = late_test && p.depth_write && b.early_tested && b.zq &&
+                          (b.distinct || !pixel_covered_twice(b));
   if (write_only) late_test = false;
   uint64_t written = 0;
   for (int q = 0; q < b.num_quads; ++q) {

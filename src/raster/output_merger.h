@@ -157,6 +157,9 @@ struct MergeBatch {
   // this batch (OutputMergerPlan::early_depth); with zq set, the direct path then tests only
   // pixels the batch covers twice (merge_direct_isa.cpp).
   bool early_tested = false;
+  // No two quads share a position (the rasterizer sets it for quads of one triangle, which
+  // covers each pixel once): the batched path need not look for repeats.
+  bool distinct = false;
 };
 // The late depth test of quad q of a batch on its lanes `live` (plan.depth_test): the
 // stored-format depth from batch.zq (or computed from batch.z), tested and written through

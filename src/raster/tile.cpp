@@ -406,6 +406,13 @@ void TileRasterizer::flush() {
   m.zq = ctx_.need_z ? s_.zq : nullptr;
   m.depth_tested = ctx_.om.early_depth && !ctx_.om.depth_write;
   m.early_tested = ctx_.om.early_depth;
+  if (ctx_.shortcuts && s_.quad_triangle[0]->kind == PrimitiveKind::Triangle) {
+    // Quads of one triangle are at distinct positions.
+    const TriangleSetup* const t = s_.quad_triangle[0];
+    int q = 1;
+    while (q < nq && s_.quad_triangle[q] == t) ++q;
+    m.distinct = q == nq;
+  }
   s_.stats.quads_shaded += static_cast<uint64_t>(nq);
   if (ctx_.trace) {
     s_.stats.pixels_written += traced_merge(m, b.live);
