@@ -58,8 +58,8 @@ class TileRasterizer {
   void line(int x0, int y0, int x1, int y1);
   void cover(int x0, int y0, int x1, int y1);
   void emit(int qx, int qy, unsigned mask);
-  void emit_block(int qx0, int qy0);
-  bool trivially_passes(const TriangleSetup& t, int x0, int y0, int x1, int y1);
+  [[gnu::noinline]] void emit_block(int qx0, int qy0);
+  [[gnu::noinline]] bool trivially_passes(const TriangleSetup& t, int x0, int y0, int x1, int y1);
   void finish_pending();
   void finish_pending_mixed();
   void finish_pending_one_triangle();
