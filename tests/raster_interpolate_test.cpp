@@ -31,17 +31,19 @@ TEST(RasterInterpolate, KernelsEqualScalarTwinBitForBit) {
   constexpr InputSource kSources[] = {
       InputSource::Varying, InputSource::Varying, InputSource::Flat,    InputSource::VPosX,
       InputSource::VPosY,   InputSource::VFace,   InputSource::Constant};
-  int compared = 0, varyings = 0;
+  int compared = 0, varyings = 0, constant_w = 0;
   for (int iter = 0; iter < 3000; ++iter) {
     float pos[3][4];
+    const float common_w = 0.1f + 4.0f * unit(rng);  // every third triangle: a constant-w one
     for (auto& p : pos) {
-      const float w = 0.1f + 4.0f * unit(rng);
+      const float w = iter % 3 == 0 ? common_w : 0.1f + 4.0f * unit(rng);
       p[0] = 1.2f * sym() * w, p[1] = 1.2f * sym() * w, p[2] = unit(rng) * w, p[3] = w;
     }
     const float* const pp[3] = {pos[0], pos[1], pos[2]};
     const uint32_t ref[3] = {0, 1, 2};
     TriangleSetup t;
     if (setup_triangle(params, pp, ref, 0, 0, &t) != SetupResult::Drawn) continue;
+    constant_w += t.qx == 0.0f && t.qy == 0.0f ? 1 : 0;  // the kernels' one-division path
     const size_t n = 1 + rng() % 12;
     std::vector<PixelInput> inputs(n);
     std::vector<float> a0(n), d1(n), d2(n);
@@ -89,6 +91,7 @@ TEST(RasterInterpolate, KernelsEqualScalarTwinBitForBit) {
   }
   EXPECT_GT(compared, 3000);  // most triangles are drawn, each compared on every build
   EXPECT_GT(varyings, 1000);
+  EXPECT_GT(constant_w, 500);
 }
 
 // Depth of the lanes and the early depth test against their twins (stored_depth4 and

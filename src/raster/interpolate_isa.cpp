@@ -184,12 +184,24 @@ FXR_INLINE void interpolate_quads_impl(const QuadRun& run) {
   }
   const float p1x = t.p1x, p1y = t.p1y, p2x = t.p2x, p2y = t.p2y;
   const float q0 = t.q0, qx = t.qx, qy = t.qy;
-  for (int l = lo; l < hi; ++l) {
-    float f1 = p1x * dx[l] + p1y * dy[l];
-    float f2 = p2x * dx[l] + p2y * dy[l];
-    float r = 1.0f / (q0 + (qx * dx[l] + qy * dy[l]));
-    b1[l] = f1 * r;
-    b2[l] = f2 * r;
+  if (qx == 0.0f && qy == 0.0f && q0 != 0.0f) {
+    // A triangle at constant w (a wall or layer facing the camera): qx dx + qy dy is a signed
+    // zero for every lane (dx, dy are finite integers), and q0 plus a zero is q0 exactly when
+    // q0 is not itself zero, so every lane's 1 / (...) is this one quotient: one division for
+    // the run instead of one per lane, the same bits.
+    const float r = 1.0f / q0;
+    for (int l = lo; l < hi; ++l) {
+      b1[l] = (p1x * dx[l] + p1y * dy[l]) * r;
+      b2[l] = (p2x * dx[l] + p2y * dy[l]) * r;
+    }
+  } else {
+    for (int l = lo; l < hi; ++l) {
+      float f1 = p1x * dx[l] + p1y * dy[l];
+      float f2 = p2x * dx[l] + p2y * dy[l];
+      float r = 1.0f / (q0 + (qx * dx[l] + qy * dy[l]));
+      b1[l] = f1 * r;
+      b2[l] = f2 * r;
+    }
   }
   for (size_t i = 0; i < run.num_inputs; ++i) {
     if (run.inputs[i].source != InputSource::Varying) continue;
