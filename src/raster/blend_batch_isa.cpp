@@ -181,31 +181,13 @@ void load_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live, uint
   }
 }
 
-// Stores the live lanes of quad q; returns how many. Inside the target a partial quad rewrites
-// its two rows with the dead lanes' stored bytes merged back (the rows are this worker's:
-// tiles have even sizes, so a quad never straddles two).
+// Stores the live lanes of quad q; returns how many. Inside the target, two rows at once
+// (store_quad_rows), else lane by lane.
 uint64_t store_quad(RenderTarget& rt, const MergeBatch& b, int q, uint64_t live,
                     const uint32_t px[4]) {
   const unsigned m = static_cast<unsigned>(live >> (4 * q)) & 0xfu;
   if (quad_inside(rt, b, q)) {
-    uint8_t* row0 = lane_pixel(rt, b, q, 0);
-    uint8_t* row1 = lane_pixel(rt, b, q, 2);
-    if (m == 0xfu) {
-      std::memcpy(row0, px, 8);
-      std::memcpy(row1, px + 2, 8);
-      return 4;
-    }
-    static constexpr uint64_t kWrite[4] = {0, 0xffffffffull, 0xffffffff00000000ull, ~0ull};
-    uint64_t old0, old1, new0, new1;
-    std::memcpy(&old0, row0, 8);
-    std::memcpy(&old1, row1, 8);
-    std::memcpy(&new0, px, 8);
-    std::memcpy(&new1, px + 2, 8);
-    const uint64_t w0 = kWrite[m & 3u], w1 = kWrite[m >> 2];
-    old0 = (new0 & w0) | (old0 & ~w0);
-    old1 = (new1 & w1) | (old1 & ~w1);
-    std::memcpy(row0, &old0, 8);
-    std::memcpy(row1, &old1, 8);
+    store_quad_rows(lane_pixel(rt, b, q, 0), lane_pixel(rt, b, q, 2), m, px);
     return static_cast<uint64_t>(__builtin_popcount(m));
   }
   uint64_t n = 0;

@@ -58,32 +58,13 @@ bool pixel_covered_twice(const MergeBatch& b) {
 }
 
 // Stores the lanes `m` of quad q: 4-byte pixels in rows of `stride` pixels (colour or depth).
-// A partial quad whose four pixels lie inside the target (`inside`) rewrites its two rows with
-// the unwritten lanes' stored bytes merged back: no branch per lane (partial quads are half of
-// a dense mesh's, and their lane tests mispredicted), and the rows belong to this worker's tile
-// (tiles have even sizes, so a quad never straddles two).
+// Two rows at once (store_quad_rows) when the quad's four pixels lie inside the buffer
+// (`inside`; a full quad's live lanes always do), else lane by lane.
 [[gnu::always_inline]] inline void store_quad(uint8_t* base, int stride, int x, int y, unsigned m,
                                               bool inside, const uint32_t* lanes) {
-  uint8_t* row0 = base + pixel_index(stride, x, y) * 4;
-  uint8_t* row1 = base + pixel_index(stride, x, y + 1) * 4;
-  if (m == 0xfu) {  // live lanes lie inside the target, so a full quad has both rows
-    std::memcpy(row0, lanes, 8);
-    std::memcpy(row1, lanes + 2, 8);
-    return;
-  }
-  if (inside) {
-    // Bytes of a two-pixel row that lanes (bit 0 left, bit 1 right) write.
-    static constexpr uint64_t kWrite[4] = {0, 0xffffffffull, 0xffffffff00000000ull, ~0ull};
-    uint64_t old0, old1, new0, new1;
-    std::memcpy(&old0, row0, 8);
-    std::memcpy(&old1, row1, 8);
-    std::memcpy(&new0, lanes, 8);
-    std::memcpy(&new1, lanes + 2, 8);
-    const uint64_t w0 = kWrite[m & 3u], w1 = kWrite[m >> 2];
-    old0 = (new0 & w0) | (old0 & ~w0);
-    old1 = (new1 & w1) | (old1 & ~w1);
-    std::memcpy(row0, &old0, 8);
-    std::memcpy(row1, &old1, 8);
+  if (m == 0xfu || inside) {
+    store_quad_rows(base + pixel_index(stride, x, y) * 4, base + pixel_index(stride, x, y + 1) * 4,
+                    m, lanes);
     return;
   }
   for (int i = 0; i < 4; ++i) {

@@ -12,6 +12,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "raster/formats.h"
 #include "raster/pipeline.h"
@@ -161,6 +162,31 @@ struct MergeBatch {
   // covers each pixel once): the batched path need not look for repeats.
   bool distinct = false;
 };
+// Stores lanes `m` of a quad (bits 0, 1: the top row's left and right pixel; 2, 3: the bottom
+// row's) into its two rows of 4-byte pixels (colour or depth), `lanes` in the same order. A
+// partial quad rewrites both rows with the other lanes' stored bytes merged back: no branch per
+// lane (partial quads are half of a dense mesh's, and per-lane tests mispredicted). Only for a
+// quad whose four pixels lie inside the buffer, and whose rows belong to the caller's tile
+// (tiles have even sizes, so a quad never straddles two).
+inline void store_quad_rows(uint8_t* row0, uint8_t* row1, unsigned m, const uint32_t* lanes) {
+  if (m == 0xfu) {
+    std::memcpy(row0, lanes, 8);
+    std::memcpy(row1, lanes + 2, 8);
+    return;
+  }
+  static constexpr uint64_t kWrite[4] = {0, 0xffffffffull, 0xffffffff00000000ull, ~0ull};
+  uint64_t old0, old1, new0, new1;
+  std::memcpy(&old0, row0, 8);
+  std::memcpy(&old1, row1, 8);
+  std::memcpy(&new0, lanes, 8);
+  std::memcpy(&new1, lanes + 2, 8);
+  const uint64_t w0 = kWrite[m & 3u], w1 = kWrite[m >> 2];
+  old0 = (new0 & w0) | (old0 & ~w0);
+  old1 = (new1 & w1) | (old1 & ~w1);
+  std::memcpy(row0, &old0, 8);
+  std::memcpy(row1, &old1, 8);
+}
+
 // The late depth test of quad q of a batch on its lanes `live` (plan.depth_test): the
 // stored-format depth from batch.zq (or computed from batch.z), tested and written through
 // plan.depth_quad. Returns the lanes that pass. Shared by the batched paths.
