@@ -58,6 +58,7 @@ class TileRasterizer {
   void block(int x0, int y0, int x1, int y1, bool full);
   void line(int x0, int y0, int x1, int y1);
   void cover(int x0, int y0, int x1, int y1);
+  const float* triangle_params();
   void emit(int qx, int qy, unsigned mask);
   void batch_full();
   [[gnu::noinline]] void emit_block(int qx0, int qy0);
@@ -122,19 +123,24 @@ void TileRasterizer::begin_triangle(const TriangleSetup& t, const TriangleBatch&
   }
 }
 
-// Quads are only recorded here; their depth, the early depth test and the inputs are
-// computed for all pending quads at once (finish_pending), whichever triangles made them.
-inline void TileRasterizer::emit(int qx, int qy, unsigned mask) {
-  const int q = s_.num_quads;
+// t_'s parameter slot for a quad it makes; the first such quad takes the slot.
+inline const float* TileRasterizer::triangle_params() {
   if (!slot_taken_) {
     slot_taken_ = true;
     ++slots_used_;
   }
+  return s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
+}
+
+// Quads are only recorded here; their depth, the early depth test and the inputs are
+// computed for all pending quads at once (finish_pending), whichever triangles made them.
+inline void TileRasterizer::emit(int qx, int qy, unsigned mask) {
+  const int q = s_.num_quads;
   s_.quad_x[q] = qx;
   s_.quad_y[q] = qy;
   s_.quad_front[q] = t_->front;
   s_.quad_triangle[q] = t_;
-  s_.quad_params[q] = s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
+  s_.quad_params[q] = triangle_params();
   s_.live |= uint64_t{mask} << (4 * q);
   if (++s_.num_quads == kBatchQuads) batch_full();
 }
@@ -149,11 +155,7 @@ inline void TileRasterizer::emit(int qx, int qy, unsigned mask) {
 // the same order (rows of four quads, top to bottom), all lanes covered; the 16th emit's
 // finish_pending and flush follow.
 void TileRasterizer::emit_block(int qx0, int qy0) {
-  if (!slot_taken_) {
-    slot_taken_ = true;
-    ++slots_used_;
-  }
-  const float* params = s_.params.data() + static_cast<size_t>(slot_) * 3 * ps_.inputs.size();
+  const float* params = triangle_params();
   const TriangleSetup* t = t_;
   const bool front = t->front;
   for (int q = 0; q < kBatchQuads; ++q) {
@@ -165,8 +167,7 @@ void TileRasterizer::emit_block(int qx0, int qy0) {
   }
   s_.live = ~uint64_t{0};
   s_.num_quads = kBatchQuads;
-  finish_pending();
-  if (s_.num_quads == kBatchQuads) flush();
+  batch_full();
 }
 
 // Whether every pixel of t in [x0, x1] x [y0, y1] (inside the tile) passes the early depth
