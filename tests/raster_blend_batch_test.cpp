@@ -41,7 +41,10 @@ struct Targets {
 // Random states and batches on a width x height target. `full`: batches of kBatchQuads quads at
 // distinct positions inside the target, mostly with every lane live (the kernel's full-batch
 // build); otherwise 1..kBatchQuads quads at few positions, so that repeats are common.
-void check_random_batches(uint32_t seed, bool full, int width, int height, int iterations) {
+// `block`: full batches that are 8x8 blocks as large triangles give them (is_block, whose rows
+// the kernel reads and writes whole) at 8-aligned origins, some past the target's edge.
+void check_random_batches(uint32_t seed, bool full, int width, int height, int iterations,
+                          bool block = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   auto colour = [&] {  // mostly [0,1], sometimes out of range or NaN
@@ -104,8 +107,13 @@ void check_random_batches(uint32_t seed, bool full, int width, int height, int i
       for (int p = 0; p < (width / 2) * (height / 2); ++p) positions.push_back(p);
       std::shuffle(positions.begin(), positions.end(), rng);
     }
+    const int block_x = 8 * static_cast<int>(rng() % static_cast<unsigned>((width + 7) / 8));
+    const int block_y = 8 * static_cast<int>(rng() % static_cast<unsigned>((height + 7) / 8));
     for (int q = 0; q < batch.num_quads; ++q) {  // few positions: repeats are common
-      if (full) {
+      if (block) {
+        xs[q] = block_x + 2 * (q & 3);
+        ys[q] = block_y + 2 * (q >> 2);
+      } else if (full) {
         xs[q] = 2 * (positions[static_cast<size_t>(q)] % (width / 2));
         ys[q] = 2 * (positions[static_cast<size_t>(q)] / (width / 2));
       } else {
@@ -119,7 +127,7 @@ void check_random_batches(uint32_t seed, bool full, int width, int height, int i
     uint64_t live = 0;
     for (int q = 0; q < batch.num_quads; ++q) {
       for (int i = 0; i < 4; ++i) {
-        bool inside = ys[q] + (i >> 1) < height;
+        bool inside = xs[q] + (i & 1) < width && ys[q] + (i >> 1) < height;
         if (inside && (full ? rng() % 400 != 0 : rng() % 5 != 0))
           live |= uint64_t{1} << (4 * q + i);
       }
@@ -156,6 +164,11 @@ TEST(OutputMergerBatched, EqualsMergePixelOnRandomStatesAndBatches) {
 TEST(OutputMergerBatched, FullBatchesEqualMergePixel) {
   check_random_batches(20261221, true, 16, 12, 3000);
   check_random_batches(7, true, 10, 8, 1000);  // every quad position of the target used
+}
+
+TEST(OutputMergerBatched, BlockBatchesEqualMergePixel) {
+  check_random_batches(20261222, true, 16, 16, 2000, true);  // every block inside
+  check_random_batches(11, true, 20, 12, 2000, true);        // some past the right or bottom edge
 }
 
 TEST(OutputMergerBatched, Unorm8ToFloatWithoutDivisionIsExact) {

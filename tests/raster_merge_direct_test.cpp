@@ -34,7 +34,7 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
     return unit(rng);
   };
   constexpr int kW = 12, kH = 9;  // odd height: the last quad row has one line
-  int early_write_only = 0, early_covered_twice = 0, compared = 0;
+  int early_write_only = 0, early_covered_twice = 0, compared = 0, whole_blocks = 0;
   for (int iter = 0; iter < 6000; ++iter) {
     const DepthFormat format = iter % 2 ? DepthFormat::D32F : DepthFormat::D24S8;
     Targets a{RenderTarget(kW, kH, ColorFormat::A8R8G8B8), DepthStencil(kW, kH, format)};
@@ -55,7 +55,10 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
     if (p.depth_test) p.depth_quad = depth_quad_function(p.depth_func, format);
 
     MergeBatch batch;
-    batch.num_quads = std::uniform_int_distribution<int>(1, kBatchQuads)(rng);
+    // A quarter of the batches are 8x8 blocks as large triangles give them (is_block, whose
+    // rows the kernel writes whole), one of four origins of which only (0, 0) is inside.
+    const bool block = iter % 4 == 1;
+    batch.num_quads = block ? kBatchQuads : std::uniform_int_distribution<int>(1, kBatchQuads)(rng);
     int xs[kBatchQuads], ys[kBatchQuads];
     bool front[kBatchQuads] = {};
     alignas(64) float color[4 * kBatchLanes];
@@ -63,20 +66,27 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
     alignas(64) uint32_t zq[kBatchLanes];
     // Some batches spread over the target (positions rarely repeat), others crowd 2x2 quads.
     const int spread = rng() % 2 ? kW / 2 : 2;
+    const int block_x = 8 * static_cast<int>(rng() % 2), block_y = 8 * static_cast<int>(rng() % 2);
     for (int q = 0; q < batch.num_quads; ++q) {
-      xs[q] = 2 * static_cast<int>(rng() % static_cast<unsigned>(spread));
-      ys[q] = 2 * static_cast<int>(rng() % ((kH + 1) / 2));
+      xs[q] = block ? block_x + 2 * (q & 3) : 2 * static_cast<int>(rng() % static_cast<unsigned>(spread));
+      ys[q] = block ? block_y + 2 * (q >> 2) : 2 * static_cast<int>(rng() % ((kH + 1) / 2));
     }
     for (float& c : color) c = colour();
     for (int l = 0; l < kBatchLanes; ++l) {
-      z[l] = unit(rng) * 1.2f - 0.1f;  // some outside [0,1]: clamped
+      z[l] = block ? 0.1f + 0.8f * unit(rng) : unit(rng) * 1.2f - 0.1f;  // some outside [0,1]
       zq[l] = stored_depth(p, z[l]);
     }
+    if (block && early) {  // every lane passes: the buffer at the far end of the function
+      const bool less = p.depth_func == Cmp::Less || p.depth_func == Cmp::LessEqual;
+      for (uint32_t& d : a.ds.depth) d = stored_depth(p, less ? 1.0f : 0.0f);
+    }
+    // Blocks have every lane covered but for one batch in four.
+    const unsigned drop = block ? (iter % 16 == 1 ? 8u : 1u << 30) : 4u;
     uint64_t live = 0;
     for (int q = 0; q < batch.num_quads; ++q) {
       for (int i = 0; i < 4; ++i) {
         const int x = xs[q] + (i & 1), y = ys[q] + (i >> 1);
-        bool on = y < kH && rng() % 4 != 0;
+        bool on = x < kW && y < kH && rng() % drop != 0;
         if (on && early)
           on = depth_compare(p, zq[4 * q + i], a.ds.depth[static_cast<size_t>(y * kW + x)]);
         if (on) live |= uint64_t{1} << (4 * q + i);
@@ -98,6 +108,7 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
       ++(twice ? early_covered_twice : early_write_only);
     }
 
+    if (block && live == ~uint64_t{0} && block_x == 0 && block_y == 0) ++whole_blocks;
     Targets b = a;
     OutputMergerPlan pb = p;
     pb.target = &b.rt, pb.depth_stencil = &b.ds;
@@ -117,7 +128,8 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
       ++compared;
     }
   }
-  // Both early-depth cases were drawn often enough to matter.
+  // Both early-depth cases were drawn often enough to matter, and whole blocks inside.
+  EXPECT_GE(whole_blocks, 200);
   EXPECT_GE(early_write_only, 300);
   EXPECT_GE(early_covered_twice, 300);
   EXPECT_GE(compared, 6000);

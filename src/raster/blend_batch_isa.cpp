@@ -222,8 +222,12 @@ bool over_blend(const OutputMergerPlan& p) {
 // Stores w.packed for the live lanes of quads [q0, q1); returns how many (blend_run_impl).
 template <bool kFull, typename QuadRow>
 FXR_INLINE uint64_t store_run(RenderTarget& rt, const MergeBatch& b, uint64_t live, int q0, int q1,
-                              const BlendScratch& w, const QuadRow& quad_row) {
+                              bool block, const BlendScratch& w, const QuadRow& quad_row) {
   if constexpr (kFull) {
+    if (block) {
+      store_block_rows(quad_row(0, 0), static_cast<size_t>(rt.width) * 4, w.packed);
+      return kBatchLanes;
+    }
     for (int q = 0; q < kBatchQuads; ++q) {
       std::memcpy(quad_row(q, 0), &w.packed[4 * q], 8);
       std::memcpy(quad_row(q, 1), &w.packed[4 * q + 2], 8);
@@ -242,7 +246,7 @@ FXR_INLINE uint64_t store_run(RenderTarget& rt, const MergeBatch& b, uint64_t li
 // and written as two rows of two pixels without looking at the mask.
 template <bool kFull>
 FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live,
-                                   int q0, int q1, BlendScratch& w) {
+                                   int q0, int q1, bool block, BlendScratch& w) {
   if constexpr (kFull) q0 = 0, q1 = kBatchQuads;
   RenderTarget& rt = *p.target;
   const int lo = 4 * q0, hi = 4 * q1;
@@ -257,12 +261,16 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
     return pixels + static_cast<size_t>(ys[q] + r) * row + static_cast<size_t>(xs[q]) * 4;
   };
   if (reads_dest) {
-    for (int q = q0; q < q1; ++q) {
-      if constexpr (kFull) {
-        std::memcpy(&w.dest[4 * q], quad_row(q, 0), 8);
-        std::memcpy(&w.dest[4 * q + 2], quad_row(q, 1), 8);
-      } else {
-        load_quad(rt, b, q, live, &w.dest[4 * q]);
+    if (kFull && block) {
+      load_block_rows(quad_row(0, 0), row, w.dest);
+    } else {
+      for (int q = q0; q < q1; ++q) {
+        if constexpr (kFull) {
+          std::memcpy(&w.dest[4 * q], quad_row(q, 0), 8);
+          std::memcpy(&w.dest[4 * q + 2], quad_row(q, 1), 8);
+        } else {
+          load_quad(rt, b, q, live, &w.dest[4 * q]);
+        }
       }
     }
     if (over_blend(p)) {  // the whole blend in one loop, in registers (see over_blend)
@@ -275,7 +283,7 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
         }
         w.packed[l] = px;
       }
-      return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
+      return store_run<kFull>(rt, b, live, q0, q1, block, w, quad_row);
     }
     for (int c = 0; c < 4; ++c) {
       for (int l = lo; l < hi; ++l) w.d[c][l] = unorm8_to_float_mul(w.dest[l] >> (8 * c) & 0xffu);
@@ -315,16 +323,18 @@ FXR_INLINE uint64_t blend_run_impl(const OutputMergerPlan& p, const MergeBatch& 
   if (keep != 0) {  // masked channels keep the destination's bytes
     for (int l = lo; l < hi; ++l) w.packed[l] = (w.dest[l] & keep) | (w.packed[l] & ~keep);
   }
-  return store_run<kFull>(rt, b, live, q0, q1, w, quad_row);
+  return store_run<kFull>(rt, b, live, q0, q1, block, w, quad_row);
 }
 
 uint64_t blend_run(const OutputMergerPlan& p, const MergeBatch& b, uint64_t live, int q0, int q1,
                    BlendScratch& w) {
-  return blend_run_impl<false>(p, b, live, q0, q1, w);
+  return blend_run_impl<false>(p, b, live, q0, q1, false, w);
 }
 
-uint64_t blend_full_batch(const OutputMergerPlan& p, const MergeBatch& b, BlendScratch& w) {
-  return blend_run_impl<true>(p, b, ~uint64_t{0}, 0, kBatchQuads, w);
+// block: the batch is_block (its rows are then read and written whole).
+uint64_t blend_full_batch(const OutputMergerPlan& p, const MergeBatch& b, bool block,
+                          BlendScratch& w) {
+  return blend_run_impl<true>(p, b, ~uint64_t{0}, 0, kBatchQuads, block, w);
 }
 
 #undef FXR_INLINE
@@ -361,10 +371,14 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
     }
   }
 
+  if (live == ~uint64_t{0} && is_block(b)) {  // distinct positions; inside: its corner quads
+    if (quad_inside(*p.target, b, 0) && quad_inside(*p.target, b, kBatchQuads - 1))
+      return blend_full_batch(p, b, true, w);
+  }
   if (live == ~uint64_t{0} && b.num_quads == kBatchQuads && b.distinct) {
     bool inside = true;
     for (int q = 0; q < kBatchQuads; ++q) inside = inside && quad_inside(*p.target, b, q);
-    if (inside) return blend_full_batch(p, b, w);
+    if (inside) return blend_full_batch(p, b, false, w);
   } else if (live == ~uint64_t{0} && b.num_quads == kBatchQuads) {  // every lane of 16 quads
     bool distinct_inside = true;
     uint64_t seen = 0;  // as below: positions modulo 16 x 16 pixels, then the exact check
@@ -377,7 +391,7 @@ uint64_t merge_batch_blend(const OutputMergerPlan& p, const MergeBatch& b) {
       }
       seen |= bit;
     }
-    if (distinct_inside) return blend_full_batch(p, b, w);
+    if (distinct_inside) return blend_full_batch(p, b, false, w);
   }
   if (b.distinct) return blend_run(p, b, live, 0, b.num_quads, w);
   uint64_t written = 0;

@@ -91,10 +91,29 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
     for (int l = 0; l < 4 * b.num_quads; ++l) pack(l);
   }
   RenderTarget& rt = *p.target;
+  const bool block = is_block(b);
   bool late_test = p.depth_test && !b.depth_tested;
   const bool write_only = late_test && p.depth_write && b.early_tested && b.zq &&
-                          (b.distinct || !pixel_covered_twice(b));
+                          (b.distinct || block || !pixel_covered_twice(b));
   if (write_only) late_test = false;
+  // A whole block (every lane live, inside the targets) with no late test left: its rows at once.
+  const int bx = b.x[0], by = b.y[0];
+  if (block && !late_test && b.live == ~uint64_t{0} && bx + 8 <= rt.width && by + 8 <= rt.height) {
+    if (write_only) {
+      DepthStencil& ds = *p.depth_stencil;
+      if (bx + 8 <= ds.width && by + 8 <= ds.height) {
+        store_block_rows(reinterpret_cast<uint8_t*>(ds.depth.data() + pixel_index(ds.width, bx, by)),
+                         static_cast<size_t>(ds.width) * 4, b.zq);
+        store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
+                         static_cast<size_t>(rt.width) * 4, packed);
+        return kBatchLanes;
+      }
+    } else {
+      store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
+                       static_cast<size_t>(rt.width) * 4, packed);
+      return kBatchLanes;
+    }
+  }
   uint64_t written = 0;
   for (int q = 0; q < b.num_quads; ++q) {
     unsigned m = quad_lanes(b.live, q);

@@ -13,6 +13,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "raster/formats.h"
 #include "raster/pipeline.h"
@@ -185,6 +188,112 @@ inline void store_quad_rows(uint8_t* row0, uint8_t* row1, unsigned m, const uint
   old1 = (new1 & w1) | (old1 & ~w1);
   std::memcpy(row0, &old0, 8);
   std::memcpy(row1, &old1, 8);
+}
+
+// Whether the batch's quads are an aligned block of 8x8 pixels in emit_block's order: quad q
+// at (x[0] + 2 (q & 3), y[0] + 2 (q >> 2)), as large triangles' batches mostly are (tile.cpp).
+// Its positions are then distinct, and its pixels eight rows of eight that the output merger
+// reads and writes whole (load_block_rows, store_block_rows) instead of quad by quad.
+inline bool is_block(const MergeBatch& b) {
+  if (b.num_quads != kBatchQuads) return false;
+  const int x0 = b.x[0], y0 = b.y[0];
+  int differ = (x0 | y0) & 7;  // an OR of differences: one vector compare, no branch per quad
+  for (int q = 0; q < kBatchQuads; ++q)
+    differ |= (b.x[q] - (x0 + 2 * (q & 3))) | (b.y[q] - (y0 + 2 * (q >> 2)));
+  return differ == 0;
+}
+
+// A block batch's 64 lanes (quad order: TL, TR, BL, BR of each quad) from and to its eight rows
+// of eight 4-byte pixels, the first at `origin`, `stride` bytes apart: quad row j is pixel rows
+// 2j and 2j + 1, and quad k of it their pixels 2k and 2k + 1, so in 8-byte units the lanes of
+// quad row j are row 2j's and row 2j + 1's interleaved. The ISA builds move whole rows through
+// registers (the lanes are then read as vectors, which a run of 8-byte stores would stall).
+// merge_pixel stays the twin: the batched-merge tests give both block batches.
+inline void load_block_rows(const uint8_t* origin, size_t stride, uint32_t* lanes) {
+#if defined(__AVX512F__)
+  // Masked 32-byte loads and one two-source permute (maskz_ forms throughout: GCC 12 warns of
+  // the plain ones' undefined pass-through operand).
+  const __m512i order = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
+  for (int j = 0; j < 4; ++j) {
+    const uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    const __m512i a = _mm512_maskz_loadu_epi64(0x0f, row0);
+    const __m512i b = _mm512_maskz_loadu_epi64(0x0f, row0 + stride);
+    _mm512_storeu_si512(lanes + 16 * j, _mm512_maskz_permutex2var_epi64(0xff, a, order, b));
+  }
+#elif defined(__AVX2__)
+  for (int j = 0; j < 4; ++j) {
+    const uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row0));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row0 + stride));
+    const __m256i lo = _mm256_unpacklo_epi64(a, b), hi = _mm256_unpackhi_epi64(a, b);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(lanes + 16 * j),
+                        _mm256_permute2x128_si256(lo, hi, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(lanes + 16 * j + 8),
+                        _mm256_permute2x128_si256(lo, hi, 0x31));
+  }
+#elif defined(__SSE2__)
+  for (int j = 0; j < 4; ++j) {
+    const uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    for (int h = 0; h < 2; ++h) {
+      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row0 + 16 * h));
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row0 + stride + 16 * h));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes + 16 * j + 8 * h), _mm_unpacklo_epi64(a, b));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes + 16 * j + 8 * h + 4),
+                       _mm_unpackhi_epi64(a, b));
+    }
+  }
+#else
+  for (int j = 0; j < 4; ++j) {
+    const uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    for (int k = 0; k < 4; ++k) {
+      std::memcpy(lanes + 16 * j + 4 * k, row0 + 8 * k, 8);
+      std::memcpy(lanes + 16 * j + 4 * k + 2, row0 + stride + 8 * k, 8);
+    }
+  }
+#endif
+}
+inline void store_block_rows(uint8_t* origin, size_t stride, const uint32_t* lanes) {
+#if defined(__AVX512F__)
+  const __m512i even = _mm512_setr_epi64(0, 2, 4, 6, 0, 0, 0, 0);
+  const __m512i odd = _mm512_setr_epi64(1, 3, 5, 7, 0, 0, 0, 0);
+  for (int j = 0; j < 4; ++j) {
+    uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    const __m512i v = _mm512_loadu_si512(lanes + 16 * j);
+    _mm512_mask_storeu_epi64(row0, 0x0f, _mm512_maskz_permutexvar_epi64(0xff, even, v));
+    _mm512_mask_storeu_epi64(row0 + stride, 0x0f, _mm512_maskz_permutexvar_epi64(0xff, odd, v));
+  }
+#elif defined(__AVX2__)
+  for (int j = 0; j < 4; ++j) {
+    uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    const __m256i v0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lanes + 16 * j));
+    const __m256i v1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lanes + 16 * j + 8));
+    // v0 = a0 b0 | a1 b1, v1 = a2 b2 | a3 b3 (8-byte units): rows a and b
+    const __m256i lo = _mm256_permute2x128_si256(v0, v1, 0x20);  // a0 b0 | a2 b2
+    const __m256i hi = _mm256_permute2x128_si256(v0, v1, 0x31);  // a1 b1 | a3 b3
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(row0), _mm256_unpacklo_epi64(lo, hi));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(row0 + stride), _mm256_unpackhi_epi64(lo, hi));
+  }
+#elif defined(__SSE2__)
+  for (int j = 0; j < 4; ++j) {
+    uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    for (int h = 0; h < 2; ++h) {
+      const __m128i v0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(lanes + 16 * j + 8 * h));
+      const __m128i v1 =
+          _mm_loadu_si128(reinterpret_cast<const __m128i*>(lanes + 16 * j + 8 * h + 4));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(row0 + 16 * h), _mm_unpacklo_epi64(v0, v1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(row0 + stride + 16 * h),
+                       _mm_unpackhi_epi64(v0, v1));
+    }
+  }
+#else
+  for (int j = 0; j < 4; ++j) {
+    uint8_t* row0 = origin + 2 * static_cast<size_t>(j) * stride;
+    for (int k = 0; k < 4; ++k) {
+      std::memcpy(row0 + 8 * k, lanes + 16 * j + 4 * k, 8);
+      std::memcpy(row0 + stride + 8 * k, lanes + 16 * j + 4 * k + 2, 8);
+    }
+  }
+#endif
 }
 
 // The late depth test of quad q of a batch on its lanes `live` (plan.depth_test): the
