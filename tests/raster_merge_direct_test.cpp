@@ -68,7 +68,8 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
     const int spread = rng() % 2 ? kW / 2 : 2;
     const int block_x = 8 * static_cast<int>(rng() % 2), block_y = 8 * static_cast<int>(rng() % 2);
     for (int q = 0; q < batch.num_quads; ++q) {
-      xs[q] = block ? block_x + 2 * (q & 3) : 2 * static_cast<int>(rng() % static_cast<unsigned>(spread));
+      xs[q] = block ? block_x + 2 * (q & 3)
+                    : 2 * static_cast<int>(rng() % static_cast<unsigned>(spread));
       ys[q] = block ? block_y + 2 * (q >> 2) : 2 * static_cast<int>(rng() % ((kH + 1) / 2));
     }
     for (float& c : color) c = colour();

@@ -102,8 +102,9 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
     if (write_only) {
       DepthStencil& ds = *p.depth_stencil;
       if (bx + 8 <= ds.width && by + 8 <= ds.height) {
-        store_block_rows(reinterpret_cast<uint8_t*>(ds.depth.data() + pixel_index(ds.width, bx, by)),
-                         static_cast<size_t>(ds.width) * 4, b.zq);
+        store_block_rows(
+            reinterpret_cast<uint8_t*>(ds.depth.data() + pixel_index(ds.width, bx, by)),
+            static_cast<size_t>(ds.width) * 4, b.zq);
         store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
                          static_cast<size_t>(rt.width) * 4, packed);
         return kBatchLanes;

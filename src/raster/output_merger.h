@@ -237,7 +237,8 @@ inline void load_block_rows(const uint8_t* origin, size_t stride, uint32_t* lane
     for (int h = 0; h < 2; ++h) {
       const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row0 + 16 * h));
       const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row0 + stride + 16 * h));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes + 16 * j + 8 * h), _mm_unpacklo_epi64(a, b));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes + 16 * j + 8 * h),
+                       _mm_unpacklo_epi64(a, b));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes + 16 * j + 8 * h + 4),
                        _mm_unpackhi_epi64(a, b));
     }
