@@ -14,9 +14,15 @@
 //
 // merge_pixel is the scalar twin (through merge_batch_scalar); tests/raster_merge_direct_test.cpp
 // compares the two bit for bit on every ISA.
+#include <algorithm>
+#include <bit>
+#include <climits>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "raster/output_merger.h"
 
@@ -73,6 +79,34 @@ bool pixel_covered_twice(const MergeBatch& b) {
   }
 }
 
+#if defined(__AVX512F__)
+// Stores the live lanes of the batch's quads into 4-byte pixels at `base`, rows `stride` pixels
+// apart, by scatter: four quads per vector, whose lanes the scatter writes in order (ordered
+// even where two lanes share a pixel, as Intel's definition of the instruction says), so the
+// result is that of storing quad after quad. Only live lanes are touched, and those lie inside
+// the buffer. Quads are read through masked loads: a traced merge's one-quad view has no
+// neighbours to read.
+void scatter_live_lanes(void* base, int stride, const MergeBatch& b, const uint32_t* lanes) {
+  const __m512i quad_of_lane = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+  const __m512i lane_dx = _mm512_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1);
+  const __m512i lane_dy = _mm512_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1);
+  const __m512i row = _mm512_set1_epi32(stride);
+  for (int g = 0; g < b.num_quads; g += 4) {
+    const __mmask16 live = static_cast<__mmask16>(b.live >> (4 * g));
+    if (!live) continue;
+    const __mmask16 quads = static_cast<__mmask16>((1u << std::min(4, b.num_quads - g)) - 1u);
+    // maskz_ forms: GCC 12 warns of the plain ones' undefined pass-through operand
+    const __m512i qx = _mm512_maskz_loadu_epi32(quads, b.x + g);
+    const __m512i qy = _mm512_maskz_loadu_epi32(quads, b.y + g);
+    const __m512i x = _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qx), lane_dx);
+    const __m512i y = _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qy), lane_dy);
+    const __m512i index = _mm512_add_epi32(_mm512_mullo_epi32(y, row), x);
+    const __m512i v = _mm512_maskz_loadu_epi32(live, lanes + 4 * g);
+    _mm512_mask_i32scatter_epi32(base, live, index, v, 4);
+  }
+}
+#endif
+
 }  // namespace
 
 uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
@@ -115,6 +149,17 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
       return kBatchLanes;
     }
   }
+#if defined(__AVX512F__)
+  // No late test left: the live lanes by scatter (scatter_live_lanes), not quad by quad, whose
+  // partial quads cost a read-modify-write of two rows each. Pixel indices fit in int32.
+  const DepthStencil* ds = p.depth_stencil;
+  if (!late_test && static_cast<int64_t>(rt.width) * rt.height <= INT32_MAX &&
+      (!write_only || static_cast<int64_t>(ds->width) * ds->height <= INT32_MAX)) {
+    if (write_only) scatter_live_lanes(p.depth_stencil->depth.data(), ds->width, b, b.zq);
+    scatter_live_lanes(rt.unorm8.data(), rt.width, b, packed);
+    return static_cast<uint64_t>(std::popcount(b.live));
+  }
+#endif
   uint64_t written = 0;
   for (int q = 0; q < b.num_quads; ++q) {
     unsigned m = quad_lanes(b.live, q);
