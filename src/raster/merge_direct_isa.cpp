@@ -98,8 +98,10 @@ void scatter_live_lanes(void* base, int stride, const MergeBatch& b, const uint3
     // maskz_ forms: GCC 12 warns of the plain ones' undefined pass-through operand
     const __m512i qx = _mm512_maskz_loadu_epi32(quads, b.x + g);
     const __m512i qy = _mm512_maskz_loadu_epi32(quads, b.y + g);
-    const __m512i x = _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qx), lane_dx);
-    const __m512i y = _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qy), lane_dy);
+    const __m512i x =
+        _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qx), lane_dx);
+    const __m512i y =
+        _mm512_add_epi32(_mm512_maskz_permutexvar_epi32(0xffff, quad_of_lane, qy), lane_dy);
     const __m512i index = _mm512_add_epi32(_mm512_mullo_epi32(y, row), x);
     const __m512i v = _mm512_maskz_loadu_epi32(live, lanes + 4 * g);
     _mm512_mask_i32scatter_epi32(base, live, index, v, 4);
