@@ -217,34 +217,29 @@ FXR_INLINE void interpolate_quads_impl(const QuadRun& run) {
 
 // The mixed runs (interpolate.h): quads of several triangles, each lane with its own quad's
 // triangle and inputs.
+// Quad by quad, its triangle's values held in registers over its four lanes: spreading them
+// over lane arrays first took a dozen scalar stores per quad and field, and the vector loads
+// that followed stalled on them.
 void quad_depths_mixed(const OutputMergerPlan& om, const MixedRun& run, float* z, uint32_t* zq) {
   const int lo = 4 * run.first, hi = 4 * run.end;
-  alignas(64) float dx[kBatchLanes], dy[kBatchLanes], l1x[kBatchLanes], l1y[kBatchLanes],
-      l2x[kBatchLanes], l2y[kBatchLanes], z0[kBatchLanes], dz1[kBatchLanes], dz2[kBatchLanes],
-      offset[kBatchLanes];
-  for (int q = run.first; q < run.end; ++q) {  // each quad's triangle over its four lanes
+  for (int q = run.first; q < run.end; ++q) {
     const TriangleSetup& t = *run.triangle[q];
     const int qx = run.quad_x[q], qy = run.quad_y[q];
+    const float l1x = t.l1x, l1y = t.l1y, l2x = t.l2x, l2y = t.l2y;
+    const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2, offset = t.depth_offset;
     for (int i = 0; i < 4; ++i) {
-      const int l = 4 * q + i;
-      dx[l] = static_cast<float>((qx + (i & 1)) * kSubpixelOne - t.x0);
-      dy[l] = static_cast<float>((qy + (i >> 1)) * kSubpixelOne - t.y0);
-      l1x[l] = t.l1x, l1y[l] = t.l1y, l2x[l] = t.l2x, l2y[l] = t.l2y;
-      z0[l] = t.z0, dz1[l] = t.dz1, dz2[l] = t.dz2, offset[l] = t.depth_offset;
+      const float dx = static_cast<float>((qx + (i & 1)) * kSubpixelOne - t.x0);
+      const float dy = static_cast<float>((qy + (i >> 1)) * kSubpixelOne - t.y0);
+      const float l1 = l1x * dx + l1y * dy;
+      const float l2 = l2x * dx + l2y * dy;
+      z[4 * q + i] = ((z0 + l1 * dz1) + l2 * dz2) + offset;
     }
-  }
-  for (int l = lo; l < hi; ++l) {
-    float l1 = l1x[l] * dx[l] + l1y[l] * dy[l];
-    float l2 = l2x[l] * dx[l] + l2y[l] * dy[l];
-    z[l] = ((z0[l] + l1 * dz1[l]) + l2 * dz2[l]) + offset[l];
   }
   store_depths(om, z, zq, lo, hi);
 }
 
 void interpolate_mixed(const MixedRun& run) {
-  const int lo = 4 * run.first, hi = 4 * run.end;
-  alignas(64) float dx[kBatchLanes], dy[kBatchLanes], b1[kBatchLanes], b2[kBatchLanes];
-  alignas(64) float a[kBatchLanes], d1[kBatchLanes], d2[kBatchLanes];
+  alignas(64) float b1[kBatchLanes], b2[kBatchLanes];
   for (size_t i = 0; i < run.num_inputs; ++i) {
     float* out = run.out + i * kBatchLanes;
     switch (run.inputs[i].source) {
@@ -268,36 +263,31 @@ void interpolate_mixed(const MixedRun& run) {
     }
   }
   if (!run.need_barycentrics) return;
-  alignas(64) float p1x[kBatchLanes], p1y[kBatchLanes], p2x[kBatchLanes], p2y[kBatchLanes],
-      q0[kBatchLanes], qx[kBatchLanes], qy[kBatchLanes];
-  for (int q = run.first; q < run.end; ++q) {  // each quad's triangle over its four lanes
+  // Quad by quad, as quad_depths_mixed: each quad's triangle in registers over its four lanes.
+  for (int q = run.first; q < run.end; ++q) {
     const TriangleSetup& t = *run.triangle[q];
     const int x = run.quad_x[q], y = run.quad_y[q];
+    const float p1x = t.p1x, p1y = t.p1y, p2x = t.p2x, p2y = t.p2y;
+    const float q0 = t.q0, qx = t.qx, qy = t.qy;
     for (int k = 0; k < 4; ++k) {
-      const int l = 4 * q + k;
-      dx[l] = static_cast<float>((x + (k & 1)) * kSubpixelOne - t.x0);
-      dy[l] = static_cast<float>((y + (k >> 1)) * kSubpixelOne - t.y0);
-      p1x[l] = t.p1x, p1y[l] = t.p1y, p2x[l] = t.p2x, p2y[l] = t.p2y;
-      q0[l] = t.q0, qx[l] = t.qx, qy[l] = t.qy;
+      const float dx = static_cast<float>((x + (k & 1)) * kSubpixelOne - t.x0);
+      const float dy = static_cast<float>((y + (k >> 1)) * kSubpixelOne - t.y0);
+      const float f1 = p1x * dx + p1y * dy;
+      const float f2 = p2x * dx + p2y * dy;
+      const float r = 1.0f / (q0 + (qx * dx + qy * dy));
+      b1[4 * q + k] = f1 * r;
+      b2[4 * q + k] = f2 * r;
     }
-  }
-  for (int l = lo; l < hi; ++l) {
-    float f1 = p1x[l] * dx[l] + p1y[l] * dy[l];
-    float f2 = p2x[l] * dx[l] + p2y[l] * dy[l];
-    float r = 1.0f / (q0[l] + (qx[l] * dx[l] + qy[l] * dy[l]));
-    b1[l] = f1 * r;
-    b2[l] = f2 * r;
   }
   const size_t n = run.num_inputs;
   for (size_t i = 0; i < n; ++i) {
     if (run.inputs[i].source != InputSource::Varying) continue;
+    float* out = run.out + i * kBatchLanes;
     for (int q = run.first; q < run.end; ++q) {
       const float* p = run.params[q];
-      for (int k = 0; k < 4; ++k)
-        a[4 * q + k] = p[i], d1[4 * q + k] = p[n + i], d2[4 * q + k] = p[2 * n + i];
+      const float a = p[i], d1 = p[n + i], d2 = p[2 * n + i];
+      for (int k = 0; k < 4; ++k) out[4 * q + k] = (a + b1[4 * q + k] * d1) + b2[4 * q + k] * d2;
     }
-    float* out = run.out + i * kBatchLanes;
-    for (int l = lo; l < hi; ++l) out[l] = (a[l] + b1[l] * d1[l]) + b2[l] * d2[l];
   }
 }
 
