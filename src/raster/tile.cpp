@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "raster/coverage.h"
 #include "raster/interpolate.h"
@@ -472,8 +475,16 @@ void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
     uint8_t block_masks[16];
     const int bx = x0 & ~7, by = y0 & ~7;
     block_quad_masks(ctx_.om.isa, t, bx, by, x0, y0, x1, y1, block_masks);
-    unsigned nonzero = 0;  // walked by bit, so the emit loop has no data-dependent branch
+    // Walked by bit, so the emit loop has no data-dependent branch; one byte compare (the
+    // loop over the 16 masks was a tenth of the rasterizer's time on a dense mesh).
+    unsigned nonzero = 0;
+#if defined(__SSE2__)
+    const __m128i masks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(block_masks));
+    nonzero = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(masks, _mm_setzero_si128()))) &
+              0xffffu;
+#else
     for (int q = 0; q < 16; ++q) nonzero |= (block_masks[q] != 0 ? 1u : 0u) << q;
+#endif
     for (; nonzero; nonzero &= nonzero - 1) {
       const int q = __builtin_ctz(nonzero);
       emit(bx + 2 * (q & 3), by + 2 * (q >> 2), block_masks[q]);
