@@ -93,7 +93,12 @@ TEST(OutputMergerDirect, EqualsMergePixelOnRandomBatches) {
         if (on) live |= uint64_t{1} << (4 * q + i);
       }
     }
-    batch.x = xs, batch.y = ys, batch.front = front, batch.live = live;
+    // Bits past the batch's quads mean nothing (merge_pixel's loop never reads them): some
+    // batches carry stray ones, which no path may write or count.
+    uint64_t stray = 0;
+    if (batch.num_quads < kBatchQuads && iter % 7 == 3)
+      stray = ~uint64_t{0} << (4 * batch.num_quads);
+    batch.x = xs, batch.y = ys, batch.front = front, batch.live = live | stray;
     batch.color = color, batch.z = z, batch.zq = zq;
     batch.early_tested = early;
     bool distinct = true;  // no repeated position: every other such batch says so

@@ -92,9 +92,13 @@ void scatter_live_lanes(void* base, int stride, const MergeBatch& b, const uint3
   const __m512i lane_dy = _mm512_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1);
   const __m512i row = _mm512_set1_epi32(stride);
   for (int g = 0; g < b.num_quads; g += 4) {
-    const __mmask16 live = static_cast<__mmask16>(b.live >> (4 * g));
+    const int n = std::min(4, b.num_quads - g);  // quads of this vector
+    // Lanes of quads past num_quads are never written, whatever their live bits say (the quad
+    // loop never looks at them either).
+    const __mmask16 valid = static_cast<__mmask16>(n == 4 ? 0xffffu : (1u << (4 * n)) - 1u);
+    const __mmask16 live = static_cast<__mmask16>(b.live >> (4 * g)) & valid;
     if (!live) continue;
-    const __mmask16 quads = static_cast<__mmask16>((1u << std::min(4, b.num_quads - g)) - 1u);
+    const __mmask16 quads = static_cast<__mmask16>((1u << n) - 1u);
     // maskz_ forms: GCC 12 warns of the plain ones' undefined pass-through operand
     const __m512i qx = _mm512_maskz_loadu_epi32(quads, b.x + g);
     const __m512i qy = _mm512_maskz_loadu_epi32(quads, b.y + g);
@@ -159,7 +163,9 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
       (!write_only || static_cast<int64_t>(ds->width) * ds->height <= INT32_MAX)) {
     if (write_only) scatter_live_lanes(p.depth_stencil->depth.data(), ds->width, b, b.zq);
     scatter_live_lanes(rt.unorm8.data(), rt.width, b, packed);
-    return static_cast<uint64_t>(std::popcount(b.live));
+    const int n = 4 * b.num_quads;  // the lanes of the batch's quads, as the quad loop counts
+    return static_cast<uint64_t>(
+        std::popcount(n == 64 ? b.live : b.live & ((uint64_t{1} << n) - 1)));
   }
 #endif
   uint64_t written = 0;
