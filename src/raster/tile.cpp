@@ -480,8 +480,9 @@ void TileRasterizer::block(int x0, int y0, int x1, int y1, bool full) {
     unsigned nonzero = 0;
 #if defined(__SSE2__)
     const __m128i masks = _mm_loadu_si128(reinterpret_cast<const __m128i*>(block_masks));
-    nonzero = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(masks, _mm_setzero_si128()))) &
-              0xffffu;
+    nonzero =
+        ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(masks, _mm_setzero_si128()))) &
+        0xffffu;
 #else
     for (int q = 0; q < 16; ++q) nonzero |= (block_masks[q] != 0 ? 1u : 0u) << q;
 #endif
