@@ -137,28 +137,22 @@ uint64_t merge_batch_direct(const OutputMergerPlan& p, const MergeBatch& b) {
                           (b.distinct || block || !pixel_covered_twice(b));
   if (write_only) late_test = false;
   // A whole block (every lane live, inside the targets) with no late test left: its rows at once.
+  const DepthStencil* ds = p.depth_stencil;
   const int bx = b.x[0], by = b.y[0];
-  if (block && !late_test && b.live == ~uint64_t{0} && bx + 8 <= rt.width && by + 8 <= rt.height) {
+  if (block && !late_test && b.live == ~uint64_t{0} && bx + 8 <= rt.width && by + 8 <= rt.height &&
+      (!write_only || (bx + 8 <= ds->width && by + 8 <= ds->height))) {
     if (write_only) {
-      DepthStencil& ds = *p.depth_stencil;
-      if (bx + 8 <= ds.width && by + 8 <= ds.height) {
-        store_block_rows(
-            reinterpret_cast<uint8_t*>(ds.depth.data() + pixel_index(ds.width, bx, by)),
-            static_cast<size_t>(ds.width) * 4, b.zq);
-        store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
-                         static_cast<size_t>(rt.width) * 4, packed);
-        return kBatchLanes;
-      }
-    } else {
-      store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
-                       static_cast<size_t>(rt.width) * 4, packed);
-      return kBatchLanes;
+      store_block_rows(reinterpret_cast<uint8_t*>(p.depth_stencil->depth.data() +
+                                                  pixel_index(ds->width, bx, by)),
+                       static_cast<size_t>(ds->width) * 4, b.zq);
     }
+    store_block_rows(rt.unorm8.data() + pixel_index(rt.width, bx, by) * 4,
+                     static_cast<size_t>(rt.width) * 4, packed);
+    return kBatchLanes;
   }
 #if defined(__AVX512F__)
   // No late test left: the live lanes by scatter (scatter_live_lanes), not quad by quad, whose
   // partial quads cost a read-modify-write of two rows each. Pixel indices fit in int32.
-  const DepthStencil* ds = p.depth_stencil;
   if (!late_test && static_cast<int64_t>(rt.width) * rt.height <= INT32_MAX &&
       (!write_only || static_cast<int64_t>(ds->width) * ds->height <= INT32_MAX)) {
     if (write_only) scatter_live_lanes(p.depth_stencil->depth.data(), ds->width, b, b.zq);
